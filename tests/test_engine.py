@@ -15,7 +15,7 @@ import pytest
 from _reference import fryba_midspan, random_walk_profile, solve_crossing_models
 
 import vbictl as vb
-from vbictl import _engine
+from vbictl import _backend, _engine
 from vbictl.units import g
 
 try:
@@ -274,7 +274,7 @@ def test_public_functions_pass_backend_through():
 
 
 def test_auto_falls_back_to_numpy_without_numba(monkeypatch):
-    monkeypatch.setattr(_engine, "_NUMBA", False)
+    monkeypatch.setattr(_backend, "_NUMBA", False)
     assert _engine.resolve_backend("auto") == "numpy"
     with pytest.raises(ImportError, match=r"vbictl\[fast\]"):
         _engine.resolve_backend("numba")

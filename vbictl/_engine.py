@@ -34,6 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._backend import resolve_backend
+
 
 @dataclass
 class EngineProblem:
@@ -104,36 +106,6 @@ def run(P: EngineProblem, *, record: str = "full", window=None, backend: str = "
             out["accel"] = np.einsum("bij,kbj->kbi", P.accel, out["u"])
         return out
     return _run_numpy(P, record, window)
-
-
-def numba_available() -> bool:
-    """Whether the numba kernel can be used (numba importable)."""
-    global _NUMBA
-    if _NUMBA is None:
-        try:
-            import numba  # noqa: F401
-        except ImportError:
-            _NUMBA = False
-        else:
-            _NUMBA = True
-    return _NUMBA
-
-
-_NUMBA = None
-BACKENDS = ("auto", "numpy", "numba")
-
-
-def resolve_backend(backend: str) -> str:
-    """``"numpy"`` or ``"numba"`` for a ``backend`` keyword; a clear error otherwise."""
-    if backend not in BACKENDS:
-        raise ValueError(f"backend must be one of {', '.join(map(repr, BACKENDS))}; "
-                         f"got {backend!r}")
-    if backend == "auto":
-        return "numba" if numba_available() else "numpy"
-    if backend == "numba" and not numba_available():
-        raise ImportError("backend='numba' needs numba: pip install 'vbictl[fast]' "
-                          "(or backend='auto' to fall back to numpy)")
-    return backend
 
 
 def _run_numpy(P: EngineProblem, record: str, window):
