@@ -21,7 +21,10 @@ batch     10,000 parameter sets (bridge frequency and mass, vehicle mass and fre
 scaling   1, 2, 5, 10 modes x 1, 2, 4 vehicles (1024 members x 2000 steps, smooth road):
           engine time per member-step, and that
           time divided by states x vehicles relative to the smallest case.
-iri       ``vbictl.iri`` samples per second against ``numpy.copy`` of the same array.
+iri       ``vbictl.iri`` samples per second (the whole call) against ``numpy.copy`` of the
+          same array, on a 10-mile track (2 MB: a copy runs from the CPU's cache) and a
+          100-mile one (``--quick``: 10 miles only), with the difference from the numpy
+          backend.
 memory    peak resident memory of a 10^6-crossing summary-only run in chunks of 10^4
           (a child process, so earlier rows do not count).
 dask      ``vbictl.sweep`` on a 2-worker dask ``LocalCluster`` against 1 worker, when
@@ -298,22 +301,27 @@ def bench_scaling(quick):
 
 
 def bench_iri(quick):
-    iri = getattr(vb, "iri", None)
-    if iri is None:
-        return [row(name="iri", baseline="", vbictl="not available yet", ratio=float("nan"),
-                     accuracy="", target="within 2x of numpy copy", met=None)]
-    n = 200_000 if quick else 1_000_000
+    """IRI of 10- and 100-mile random-walk tracks at the shared ERD spacing, whole calls."""
+    from vbictl.units import ft, mile
+
+    dx = 0.2069167 * ft
     rng = np.random.default_rng(0)
-    dx = 0.25
-    profile = vb.Profile(np.cumsum(rng.normal(0.0, 2e-4, n)), dx)
-    iri(profile)
-    t_copy, _, _ = timed(lambda: profile.elevation.copy(), repeat=20)
-    t_iri, _, res = timed(lambda: iri(profile), repeat=3 if quick else 5)
-    ratio = t_copy / t_iri
-    return [row(name=f"iri: {n} samples, 1 track", baseline=f"copy {n / t_copy:.2e}/s",
-                 vbictl=f"{n / t_iri:.2e}/s", ratio=ratio,
-                 accuracy=f"IRI {res.value:.3f} m/km", target="within 2x of numpy copy",
-                 met=ratio >= 0.5)]
+    rows = []
+    for miles in (10,) if quick else (10, 100):
+        n = int(miles * mile / dx)
+        profile = vb.Profile(np.cumsum(rng.normal(0.0, 2e-4, n)), dx)
+        vb.iri(profile)  # compile or load the kernel
+        t_copy, _, _ = timed(lambda: profile.elevation.copy(), repeat=30)
+        t_iri, _, res = timed(lambda: vb.iri(profile), repeat=5 if quick else 9)
+        ref = vb.iri(profile, backend="numpy")
+        ratio = t_copy / t_iri
+        rows.append(row(name=f"iri: {miles} mi, {n:,} samples, 1 track",
+                        baseline=f"copy {n / t_copy:.2e}/s", vbictl=f"{n / t_iri:.2e}/s",
+                        ratio=ratio,
+                        accuracy=f"IRI {res.value:.4f} m/km, vs numpy backend "
+                                 f"{abs(res.value - ref.value) / ref.value:.0e}",
+                        target="within 2x of numpy copy", met=ratio >= 0.5))
+    return rows
 
 
 def memory_child(total, chunk, steps):

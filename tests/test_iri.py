@@ -26,6 +26,11 @@ PR_025 = np.array([0.005476107, 1.388776, 0.2275968, 35.79262])
 
 def reference_iri_loop(z, dx, init="e1926", base=None):
     """Per-sample recursion written straight from ASTM E1926 (the slow reference)."""
+    return reference_slopes(z, dx, init, base).mean()
+
+
+def reference_slopes(z, dx, init="e1926", base=None):
+    """Each step's |x3 - x1| from the E1926 recursion, one sample at a time."""
     st, pr = iri_state_transition(dx)
     k = max(1, round(0.25 / dx)) if base is None else base
     a = round(11.0 / dx)
@@ -37,12 +42,22 @@ def reference_iri_loop(z, dx, init="e1926", base=None):
         b = round(0.5 * GOLDEN_CAR["speed"] / dx)
         s = (z[b] - z[0]) / (b * dx)
     x = np.array([s, 0.0, s, 0.0])
-    total = 0.0
     n = len(z) - k
+    out = np.empty(n)
     for i in range(n):
         x = st @ x + pr * (z[i + k] - z[i]) / (k * dx)
-        total += abs(x[2] - x[0])
-    return total / n
+        out[i] = abs(x[2] - x[0])
+    return out
+
+
+try:
+    import numba  # noqa: F401
+except ImportError:
+    HAVE_NUMBA = False
+else:
+    HAVE_NUMBA = True
+needs_numba = pytest.mark.skipif(not HAVE_NUMBA, reason="numba not installed")
+BACKENDS = ["numpy", pytest.param("numba", marks=needs_numba)]
 
 
 def sinusoid(amplitude, wavelength, length, dx):
@@ -66,17 +81,104 @@ def test_published_state_transition_dx_025():
 
 
 # -- the filter against the per-sample recursion ---------------------------------------
+@pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("dx", [0.025, 0.0631, 0.25, 0.3])
 @pytest.mark.parametrize("init", IRI_INIT_OPTIONS)
-def test_filter_matches_loop(dx, init):
+def test_filter_matches_loop(dx, init, backend):
     rng = np.random.default_rng(7)
     z = np.cumsum(rng.normal(0, 1e-3, int(120 / dx)))
     p = Profile(z, dx=dx)
     for ma in (True, False):
         ref = reference_iri_loop(z, dx, init, base=None if ma else 1)
-        got = iri(p, init=init, moving_average=ma).value / 1000
-        # same arithmetic in another order: agreement to rounding (1e-10 relative)
-        assert got == pytest.approx(ref, rel=1e-10)
+        got = iri(p, init=init, moving_average=ma, backend=backend).value / 1000
+        # the same recursion in modal coordinates: agreement to rounding, 1e-12
+        # relative (the real second-order filters used before lost three digits
+        # at dx = 25 mm, where the poles crowd z = 1)
+        assert got == pytest.approx(ref, rel=1e-12)
+
+
+# -- the compiled kernel's lanes ---------------------------------------------------------
+@needs_numba
+@pytest.mark.parametrize("grade", [0.0, 0.04])
+def test_lanes_join_into_the_single_recursion(grade):
+    # 3.5 km at dx = 0.25 m: 14000 steps, beyond two warm-ups (about 356 m each),
+    # so the kernel filters 8 stretches side by side. Every step, and the
+    # segment sums around the joins, must equal the one-sample-at-a-time
+    # recursion to rounding.
+    from vbictl.profiles import _iri_numba
+
+    dx = 0.25
+    rng = np.random.default_rng(11)
+    n = 14000
+    z = np.cumsum(rng.normal(0, 2e-3, n)) + grade * dx * np.arange(n)
+    p = Profile(z, dx=dx)
+    base = round(0.25 / dx)
+    lanes, _, starts, counted = _iri_numba.layout(n - base, _iri_numba._prepared(dx, base)[2])
+    assert lanes == _iri_numba.LANES
+    ref = reference_slopes(z, dx)
+    s0 = (z[round(11.0 / dx)] - z[0]) / 11.0  # the e1926 initial slope
+    got = _iri_numba.slopes(z, np.array([s0, 0.0, s0, 0.0]), base, dx)
+    scale = ref.mean()
+    assert np.abs(got - ref).max() <= 1e-12 * scale
+    # segments: 8 joins, 100 m segments, a counted range that starts and ends mid-lane
+    r = iri(p, segment_length=100.0, over=(130.0, 3300.0), backend="numba")
+    for _, row in r.segments.iterrows():
+        lo, hi = round(row.start / dx), round(row.end / dx)
+        assert row.iri / 1000 == pytest.approx(ref[lo:hi].mean(), rel=1e-12, abs=1e-12 * scale)
+    assert r.value / 1000 == pytest.approx(ref[round(130 / dx):round(3300 / dx)].mean(),
+                                           rel=1e-12)
+
+
+@needs_numba
+def test_lane_layout_invariants():
+    from vbictl.profiles._iri_numba import LANES, layout
+
+    warm = 1424
+    for steps in [1, 100, 2 * warm - 1, 2 * warm, 2 * warm + 1, 3001, 9999, 12345, 10 ** 6 + 7]:
+        lanes, T, starts, counted = layout(steps, warm)
+        assert lanes in (1, LANES)
+        assert counted[0] == 0 and counted[-1] == steps
+        assert all(a < b for a, b in zip(counted[:-1], counted[1:], strict=True))
+        assert all(a < b for a, b in zip(starts[:-1], starts[1:], strict=True))
+        for j in range(lanes):
+            # each lane counts only steps it runs, after a full warm-up (lane 0: none needed)
+            assert starts[j] >= 0 and starts[j] + T <= steps
+            assert starts[j] <= counted[j] and counted[j + 1] <= starts[j] + T
+            assert j == 0 or counted[j] - starts[j] >= warm
+        assert (lanes == 1) == (steps < 2 * warm)
+
+
+@needs_numba
+def test_backends_agree_on_a_long_network_profile():
+    # 20 km at the shared ERD spacing: every entry point, numba against numpy
+    dx = 0.2069167 * ft
+    rng = np.random.default_rng(5)
+    n = int(20000 / dx)
+    left = Profile(np.cumsum(rng.normal(0, 2e-4, n)), dx=dx)
+    right = Profile(np.cumsum(rng.normal(0, 2e-4, n)), dx=dx)
+    for fn, args, kw in [(iri, (left,), {"segment_length": 0.1 * mile}),
+                         (mri, (left, right), {"segment_length": 0.1 * mile, "start": 33.0}),
+                         (hri, (left, right), {"over": (500.0, None)})]:
+        a, b = fn(*args, backend="numpy", **kw), fn(*args, backend="numba", **kw)
+        assert b.value == pytest.approx(a.value, rel=1e-12)
+        np.testing.assert_allclose(b.segments["iri"], a.segments["iri"], rtol=1e-12)
+    a = continuous_iri(left, 25 * ft, backend="numpy")["iri"].to_numpy()
+    b = continuous_iri(left, 25 * ft, backend="numba")["iri"].to_numpy()
+    # windows of 25 ft: differences of a running sum over 20 km, so absolute
+    # agreement relative to the typical value
+    assert np.abs(a - b).max() <= 1e-11 * a.mean()
+
+
+def test_backend_choice(monkeypatch):
+    from vbictl import _backend
+
+    p = sinusoid(0.002, 10.0, 200.0, 0.05)
+    with pytest.raises(ValueError, match="backend must be one of"):
+        iri(p, backend="gpu")
+    monkeypatch.setattr(_backend, "_NUMBA", False)
+    with pytest.raises(ImportError, match=r"vbictl\[fast\]"):
+        iri(p, backend="numba")
+    assert iri(p, backend="auto").value == pytest.approx(iri(p, backend="numpy").value, rel=0)
 
 
 # -- closed forms ----------------------------------------------------------------------

@@ -18,22 +18,25 @@ absolute suspension travel per unit distance of the golden car
 3. IRI is the mean of ``|x3 - x1|`` over the steps counted (m/m; x1000 for
    m/km, /``vbictl.units.in_per_mi`` for in/mi).
 
-The recursion is evaluated as a linear filter (:func:`scipy.signal.lfilter`)
-on the decoupled modes of ``ST`` -- one first-order complex filter per mode,
-with the initial state mapped to each filter's initial condition -- so no
-Python loop runs over the samples, and several tracks are filtered at once.
+The recursion runs on the decoupled modes of ``ST``: with numba installed, as
+a compiled kernel that filters stretches of a track side by side in SIMD
+lanes (:mod:`vbictl.profiles._iri_numba`); otherwise as linear filters
+(:func:`scipy.signal.lfilter`, one second-order filter per complex pair with
+the initial state mapped to its initial conditions), so no Python loop runs
+over the samples either way.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from itertools import pairwise
 
 import numpy as np
 
 from .. import _validation as check
 from .. import units
+from .._backend import resolve_backend
 from ..vehicles import GOLDEN_CAR, GoldenCar
 from .profile import Profile
 
@@ -109,48 +112,131 @@ def _discretise(dx: float, speed: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 # -- the filter ------------------------------------------------------------------------
-def _suspension_slopes(u: np.ndarray, x0: np.ndarray, st: np.ndarray, pr: np.ndarray):
+@dataclass(frozen=True)
+class _Modes:
+    """The recursion ``x[i+1] = ST x[i] + PR u[i]`` in modal coordinates ``q = V^-1 x``.
+
+    Each mode is ``q[i+1] = lam q[i] + beta u[i]``; the output ``x3 - x1`` is
+    ``sum_m c_m q_m``. For the compiled kernel, ``coef`` and ``to_w`` hold the
+    two complex modes as ``w = 2 c q`` (so the output is ``Re w1 + Re w2``):
+    ``coef = [Re lam, Im lam, Re g, Im g]`` per mode with ``g = 2 c beta``, and
+    ``to_w`` maps ``x`` to ``[Re w1, Im w1, Re w2, Im w2]``; ``warm`` is the
+    kernel's warm-up (:func:`vbictl.profiles._iri_numba._prepared`).
+    """
+
+    lam: np.ndarray
+    inv: np.ndarray
+    beta: np.ndarray
+    c: np.ndarray
+    coef: np.ndarray | None
+    to_w: np.ndarray | None
+
+
+@lru_cache(maxsize=64)
+def _modes(dx: float) -> _Modes:
+    # From the continuous model, not from eig(ST): ST is near the identity at
+    # small dx, where its eigenvalues lose digits that the slowly decaying
+    # recursion then amplifies; exp(p h) and the held-input integral
+    # (exp(p h) - 1)/p of the continuous poles p keep full precision.
+    lm = GoldenCar().linear_model()
+    h = dx / GOLDEN_CAR["speed"]
+    p, vec = np.linalg.eig(lm.A)
+    inv = np.linalg.inv(vec)
+    lam = np.exp(p * h)
+    beta = (inv @ lm.Bz[:, 0]) * np.expm1(p * h) / p
+    c = vec[2] - vec[0]  # the output x3 - x1 in modal coordinates
+    upper = [m for m in range(lam.size) if lam[m].imag > 1e-12 * np.abs(lam).max()]
+    coef = to_w = None
+    if len(upper) == 2:  # two complex pairs: the golden car at any spacing
+        coef = np.array([v for m in upper for v in (lam[m].real, lam[m].imag,
+                                                     (2 * c[m] * beta[m]).real,
+                                                     (2 * c[m] * beta[m]).imag)])
+        rows = [2 * c[m] * inv[m] for m in upper]
+        to_w = np.array([part for r in rows for part in (r.real, r.imag)])
+    return _Modes(lam, inv, beta, c, coef, to_w)
+
+
+def _suspension_slopes(u: np.ndarray, x0: np.ndarray, modes: _Modes):
     """``|x3 - x1|`` after each step of ``x[i+1] = ST x[i] + PR u[i]``, for rows of ``u``.
 
-    ``u`` has shape (tracks, steps), ``x0`` (tracks, 4). In modal coordinates
-    ``q = V^-1 x`` each mode is ``q[i+1] = lam q[i] + beta u[i]`` and the output
-    is ``sum_m c_m q_m[i+1]``. A complex pair ``lam, conj(lam)`` adds up to the
-    real second-order filter ``(2 Re r - 2 Re(r conj lam) z^-1) /
-    (1 - 2 Re(lam) z^-1 + |lam|^2 z^-2)`` with ``r = c beta``, run by
-    :func:`scipy.signal.lfilter` with the initial conditions that reproduce the
-    free response ``2 Re(c lam^(i+1) q0)`` of the initial state.
+    ``u`` has shape (tracks, steps), ``x0`` (tracks, 4). Each mode of
+    :class:`_Modes` is the first-order filter ``q[i+1] = lam q[i] + beta u[i]``,
+    run by :func:`scipy.signal.lfilter` with the initial condition ``lam q0``;
+    a complex pair contributes ``2 Re(c q)`` (one complex filter, not the
+    equivalent real second-order one, whose direct form loses about three
+    digits when the poles crowd ``z = 1`` at fine spacings).
     """
     from scipy.signal import lfilter
 
-    lam, vec = np.linalg.eig(st)
-    inv = np.linalg.inv(vec)
-    beta = inv @ pr
-    q0 = x0 @ inv.T
-    c = vec[2] - vec[0]  # the output x3 - x1 in modal coordinates
-    y = None
+    lam, beta, c = modes.lam, modes.beta, modes.c
+    q0 = x0 @ modes.inv.T
+    y = np.zeros(u.shape)
     scale = np.abs(lam).max()
     for m in range(lam.size):  # a loop over the four modes, not over samples
         lm = lam[m]
         if lm.imag < -1e-12 * scale:
             continue  # the conjugate of a mode already filtered
-        free0 = c[m] * lm * q0[:, m]
-        if abs(lm.imag) <= 1e-12 * scale:  # a real mode: first-order filter
-            b, a = [(c[m] * beta[m]).real], [1.0, -lm.real]
-            zi = free0.real[:, None]
-        else:
-            r = c[m] * beta[m]
-            b = [2 * r.real, -2 * (r * np.conj(lm)).real, 0.0]
-            a = [1.0, -2 * lm.real, abs(lm) ** 2]
-            y0, y1 = 2 * free0.real, 2 * (free0 * lm).real
-            zi = np.column_stack([y0, y1 + a[1] * y0])
-        out, _ = lfilter(b, a, u, axis=-1, zi=zi)
-        y = out if y is None else np.add(y, out, out=y)
+        real = abs(lm.imag) <= 1e-12 * scale
+        weight = 1.0 if real else 2.0
+        g = weight * c[m] * beta[m]
+        w0 = weight * c[m] * q0[:, m]
+        if real:
+            g, lm, w0 = g.real, lm.real, w0.real
+        out, _ = lfilter([g], [1.0, -lm], u, axis=-1, zi=(lm * w0)[:, None])
+        y += out.real
     return np.abs(y, out=y)
 
 
-def _init_state(z: np.ndarray, dx: float, init: str) -> np.ndarray:
-    """Initial states ``[s, 0, s, 0]`` (tracks, 4) from the elevations ``z`` (tracks, n)."""
-    n = z.shape[1]
+@dataclass
+class _Run:
+    """One simulation of the car over the tracks ``z``, evaluated on demand.
+
+    :meth:`sums` gives the sums of ``|x3 - x1|`` over ranges of steps (all an
+    index needs) and :meth:`slopes` every step's value; the numba backend
+    computes the sums without storing the steps.
+    """
+
+    z: list  # one elevation array per track
+    x0: np.ndarray
+    dx: float
+    base: int
+    backend: str
+
+    @property
+    def steps(self) -> int:
+        return self.z[0].size - self.base
+
+    def _compiled(self):
+        """The numba kernel module, or None for the numpy filter."""
+        if self.backend != "numba" or _modes(self.dx).coef is None:
+            return None
+        from . import _iri_numba
+
+        return _iri_numba
+
+    def slopes(self) -> np.ndarray:
+        """``|x3 - x1|`` after each step, shape (tracks, steps)."""
+        kernel = self._compiled()
+        if kernel is not None:
+            return np.vstack([kernel.slopes(zt, xt, self.base, self.dx)
+                              for zt, xt in zip(self.z, self.x0, strict=True)])
+        z = np.vstack(self.z)
+        u = (z[:, self.base:] - z[:, :-self.base]) / (self.base * self.dx)
+        return _suspension_slopes(u, self.x0, _modes(self.dx))
+
+    def sums(self, cuts) -> np.ndarray:
+        """Sums over the steps ``[cuts[p], cuts[p + 1])``, shape (tracks, len(cuts) - 1)."""
+        kernel = self._compiled()
+        if kernel is not None:
+            return np.vstack([kernel.sums(zt, xt, self.base, self.dx, cuts)
+                              for zt, xt in zip(self.z, self.x0, strict=True)])
+        cuts = np.asarray(cuts, dtype=np.int64)
+        return np.add.reduceat(self.slopes()[:, :cuts[-1]], cuts[:-1], axis=1)
+
+
+def _init_state(z, dx: float, init: str) -> np.ndarray:
+    """Initial states ``[s, 0, s, 0]`` (tracks, 4) from the tracks' elevations ``z``."""
+    n = z[0].size
     if init == "e1926":
         # ASTM E1926: x1 = x3 = (Y_a - Y_1) / 11, a = 11/dx + 1 (1-based index)
         k, length = round(INIT_LENGTH / dx), INIT_LENGTH
@@ -166,7 +252,7 @@ def _init_state(z: np.ndarray, dx: float, init: str) -> np.ndarray:
         need = max(length, dx)
         raise ValueError(f"init={init!r} needs {need:g} m of profile after the start, "
                          f"the profile has {(n - 1) * dx:g} m")
-    s = (z[:, k] - z[:, 0]) / length
+    s = np.array([(zt[k] - zt[0]) / length for zt in z])
     zeros = np.zeros_like(s)
     return np.column_stack([s, zeros, s, zeros])
 
@@ -201,6 +287,11 @@ class IRIResult:
         The profile's name (``"MRI"`` for an MRI report).
     tracks : dict
         For MRI: the IRI of each track.
+    segment_rows : list of dict
+        The segments' rows, and ``segment_columns`` their columns: the data of
+        :attr:`segments`, which is built from them when first read.
+    segment_columns : tuple of str
+        See ``segment_rows``.
 
     Examples
     --------
@@ -213,7 +304,6 @@ class IRIResult:
     """
 
     value: float
-    segments: object
     unit: str
     start: float
     end: float
@@ -222,12 +312,23 @@ class IRIResult:
     name: str | None = None
     tracks: dict = field(default_factory=dict)
     counted_from: float | None = None
+    # a DataFrame costs more than filtering a 10-mile profile: built when first read
+    segment_rows: list = field(default_factory=list, repr=False)
+    segment_columns: tuple = field(default=(), repr=False)
+
+    @cached_property
+    def segments(self):
+        """The segments as a :class:`pandas.DataFrame` (see the class's attributes)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.segment_rows, columns=list(self.segment_columns))
 
     def __float__(self) -> float:
         return float(self.value)
 
 
-def _check_tracks(profiles) -> tuple[np.ndarray, float, float]:
+def _check_tracks(profiles) -> tuple[list, float, float]:
+    """The tracks' elevations (a list of arrays: no copy), spacing and start."""
     first = profiles[0]
     for k, p in enumerate(profiles):
         if not isinstance(p, Profile):
@@ -237,9 +338,7 @@ def _check_tracks(profiles) -> tuple[np.ndarray, float, float]:
             raise ValueError(f"tracks must share stations: profile {k} has {len(p)} samples, "
                              f"dx={p.dx:g} m, start={p.start:g} m; profile 0 {len(first)}, "
                              f"dx={first.dx:g} m, start={first.start:g} m")
-    if len(profiles) == 1:
-        return first.elevation[None, :], first.dx, first.start
-    return np.vstack([p.elevation for p in profiles]), first.dx, first.start
+    return [p.elevation for p in profiles], first.dx, first.start
 
 
 def _unit_factor(unit: str) -> float:
@@ -247,13 +346,14 @@ def _unit_factor(unit: str) -> float:
     return _UNITS[unit]
 
 
-def _simulate(profiles, *, start, init, moving_average):
-    """Common part of every index: the steps' ``|x3 - x1|`` and their stations."""
+def _simulate(profiles, *, start, init, moving_average, backend):
+    """Common part of every index: the car's run over the tracks and the steps' stations."""
+    backend = resolve_backend(backend)
     z, dx, p0 = _check_tracks(profiles)
     check.choice("init", init, IRI_INIT_OPTIONS)
     if not isinstance(moving_average, (bool, np.bool_)):
         raise TypeError(f"moving_average must be True or False, got {moving_average!r}")
-    n = z.shape[1]
+    n = z[0].size
     tol = 1e-9 * dx
     if start is None:
         i0 = 0
@@ -264,18 +364,15 @@ def _simulate(profiles, *, start, init, moving_average):
             raise ValueError(f"start must be in [{p0:g}, {last:g}] m (the profile's stations), "
                              f"got {start:g}")
         i0 = int(np.ceil((start - p0) / dx - 1e-9))  # the first sample at or after start
-    z = z[:, i0:]
+    z = [zt[i0:] for zt in z]
     base = max(1, round(MOVING_AVERAGE_BASE / dx)) if moving_average else 1
-    steps = z.shape[1] - base
+    steps = z[0].size - base
     if steps < 1:
-        raise ValueError(f"the profile after the start ({(z.shape[1] - 1) * dx:g} m) is shorter "
+        raise ValueError(f"the profile after the start ({(z[0].size - 1) * dx:g} m) is shorter "
                          f"than the moving-average base ({base * dx:g} m)")
-    x0 = _init_state(z, dx, init)
-    u = (z[:, base:] - z[:, :-base]) / (base * dx)
-    st, pr = iri_state_transition(dx)
-    rs = _suspension_slopes(u, x0, st, pr)
+    run = _Run(z, _init_state(z, dx, init), dx, base, backend)
     # step i covers the interval [x0 + i dx, x0 + (i + 1) dx], x0 the first station
-    return rs, _Steps(p0 + i0 * dx, dx, steps), base, p0 + (n - 1) * dx
+    return run, _Steps(p0 + i0 * dx, dx, steps), base, p0 + (n - 1) * dx
 
 
 @dataclass(frozen=True)
@@ -317,8 +414,8 @@ def _count_range(steps: _Steps, over, profile_end) -> tuple[int, int, float, flo
     return lo, hi, a, min(b, steps.end)
 
 
-def _segments(values, steps: _Steps, lo, hi, origin, limit, segment_length):
-    """Per-segment means of ``values[:, lo:hi]`` (tracks, steps); returns rows of dicts.
+def _segments(run: _Run, steps: _Steps, lo, hi, origin, limit, segment_length):
+    """Per-segment means of the run's steps ``[lo, hi)``; returns rows of dicts.
 
     A step belongs to the segment holding its midpoint; the state is never reset. A
     segment is partial when the data (the profile, or ``over``) end at ``limit``
@@ -336,25 +433,19 @@ def _segments(values, steps: _Steps, lo, hi, origin, limit, segment_length):
         # first step whose midpoint x_i + dx/2 reaches each edge
         inner = np.ceil((edges - 0.5 * dx - steps.x0) / dx - 1e-9).astype(int)
         cuts = [lo] + [int(c) for c in np.clip(inner, lo, hi)] + [hi]
+    pieces = [(k, a, b) for k, (a, b) in enumerate(pairwise(cuts)) if b > a]
+    sums = run.sums([a for _, a, _ in pieces] + [hi])
     rows = []
-    for k, (a, b) in enumerate(pairwise(cuts)):
-        if b <= a:
-            continue
+    for (k, a, b), total in zip(pieces, sums.T, strict=True):
         nominal_end = np.inf if seg_len is None else origin + (k + 1) * seg_len
         rows.append({"start": float(steps.at(a)), "end": float(steps.at(b)),
-                     "values": values[:, a:b].mean(axis=1), "length": float((b - a) * dx),
+                     "values": total / (b - a), "sum": total, "length": float((b - a) * dx),
                      "partial": bool(seg_len is not None and nominal_end > limit + 0.5 * dx)})
     return rows
 
 
-def _frame(rows, columns):
-    import pandas as pd
-
-    return pd.DataFrame(rows, columns=columns)
-
-
 def iri(profile: Profile, *, segment_length=None, start=None, over=None, init: str = "e1926",
-        moving_average: bool = True, unit: str = "m/km") -> IRIResult:
+        moving_average: bool = True, unit: str = "m/km", backend: str = "auto") -> IRIResult:
     """International Roughness Index of a profile (ASTM E1926).
 
     Parameters
@@ -394,6 +485,10 @@ def iri(profile: Profile, *, segment_length=None, start=None, over=None, init: s
         samples); ``False`` for profiles already filtered.
     unit : {"m/km", "in/mi"}
         Unit of the results (1 m/km = 63.36 in/mi).
+    backend : {"auto", "numpy", "numba"}
+        ``"numba"``: the compiled filter (``pip install vbictl[fast]``), about
+        25x faster on long profiles; ``"numpy"``: :func:`scipy.signal.lfilter`;
+        ``"auto"``: numba when importable. They agree to rounding (1e-12).
 
     Returns
     -------
@@ -424,21 +519,23 @@ def iri(profile: Profile, *, segment_length=None, start=None, over=None, init: s
     if not isinstance(profile, Profile):
         raise TypeError(f"profile must be a Profile, got {type(profile).__name__}")
     factor = _unit_factor(unit)
-    rs, steps, base, end = _simulate([profile], start=start, init=init,
-                                     moving_average=moving_average)
+    run, steps, base, end = _simulate([profile], start=start, init=init,
+                                      moving_average=moving_average, backend=backend)
     lo, hi, origin, stop = _count_range(steps, over, end)
     limit = end if over is None or over[1] is None else min(float(over[1]), end)
-    rows = _segments(rs, steps, lo, hi, origin, limit, segment_length)
+    rows = _segments(run, steps, lo, hi, origin, limit, segment_length)
+    total = sum(r.pop("sum")[0] for r in rows)
     for r in rows:
         r["iri"] = float(r.pop("values")[0] * factor)
-    segments = _frame(rows, ["start", "end", "iri", "length", "partial"])
-    return IRIResult(value=float(rs[0, lo:hi].mean() * factor), segments=segments, unit=unit,
+    return IRIResult(value=float(total / (hi - lo) * factor), unit=unit,
                      start=float(steps.x0), end=float(stop), init=init, base=base,
-                     name=profile.name, counted_from=float(origin))
+                     name=profile.name, counted_from=float(origin), segment_rows=rows,
+                     segment_columns=("start", "end", "iri", "length", "partial"))
 
 
 def mri(left: Profile, right: Profile, *, segment_length=None, start=None, over=None,
-        init: str = "e1926", moving_average: bool = True, unit: str = "m/km") -> IRIResult:
+        init: str = "e1926", moving_average: bool = True, unit: str = "m/km",
+        backend: str = "auto") -> IRIResult:
     """Mean Roughness Index: the mean of the two tracks' IRI (same options as :func:`iri`).
 
     Both tracks are filtered together and must share their stations.
@@ -449,7 +546,7 @@ def mri(left: Profile, right: Profile, *, segment_length=None, start=None, over=
     ----------
     left, right : Profile
         The two wheel tracks, with the same stations.
-    segment_length, start, over, init, moving_average, unit
+    segment_length, start, over, init, moving_average, unit, backend
         As for :func:`iri`.
 
     Returns
@@ -467,19 +564,21 @@ def mri(left: Profile, right: Profile, *, segment_length=None, start=None, over=
     True
     """
     factor = _unit_factor(unit)
-    rs, steps, base, end = _simulate([left, right], start=start, init=init,
-                                     moving_average=moving_average)
+    run, steps, base, end = _simulate([left, right], start=start, init=init,
+                                      moving_average=moving_average, backend=backend)
     lo, hi, origin, stop = _count_range(steps, over, end)
     limit = end if over is None or over[1] is None else min(float(over[1]), end)
-    rows = _segments(rs, steps, lo, hi, origin, limit, segment_length)
+    rows = _segments(run, steps, lo, hi, origin, limit, segment_length)
+    total = sum(r.pop("sum") for r in rows)
     for r in rows:
         lv, rv = r.pop("values") * factor
         r.update(iri=float(0.5 * (lv + rv)), left=float(lv), right=float(rv))
-    segments = _frame(rows, ["start", "end", "iri", "left", "right", "length", "partial"])
-    lv, rv = (float(v) for v in rs[:, lo:hi].mean(axis=1) * factor)
-    return IRIResult(value=0.5 * (lv + rv), segments=segments, unit=unit, start=float(steps.x0),
+    lv, rv = (float(v) for v in total / (hi - lo) * factor)
+    return IRIResult(value=0.5 * (lv + rv), unit=unit, start=float(steps.x0),
                      end=float(stop), init=init, base=base, name="MRI",
-                     tracks={"left": lv, "right": rv}, counted_from=float(origin))
+                     tracks={"left": lv, "right": rv}, counted_from=float(origin),
+                     segment_rows=rows, segment_columns=("start", "end", "iri", "left", "right",
+                                                         "length", "partial"))
 
 
 def hri(left: Profile, right: Profile, **options) -> IRIResult:
@@ -490,8 +589,8 @@ def hri(left: Profile, right: Profile, **options) -> IRIResult:
     left, right : Profile
         The two wheel tracks, with the same stations.
     **options
-        ``segment_length``, ``start``, ``over``, ``init``, ``moving_average``
-        and ``unit``, as for :func:`iri`.
+        ``segment_length``, ``start``, ``over``, ``init``, ``moving_average``,
+        ``unit`` and ``backend``, as for :func:`iri`.
 
     Returns
     -------
@@ -514,7 +613,7 @@ def hri(left: Profile, right: Profile, **options) -> IRIResult:
 
 
 def continuous_iri(profile: Profile, base_length, *, start=None, init: str = "e1926",
-                   moving_average: bool = True, unit: str = "m/km"):
+                   moving_average: bool = True, unit: str = "m/km", backend: str = "auto"):
     """IRI over a window of ``base_length`` sliding along the profile (localized roughness).
 
     One simulation runs from ``start`` (state carried along, as for
@@ -527,7 +626,7 @@ def continuous_iri(profile: Profile, base_length, *, start=None, init: str = "e1
         One track.
     base_length : float
         Window length (m), e.g. ``25 * vbictl.units.ft``.
-    start, init, moving_average, unit
+    start, init, moving_average, unit, backend
         As for :func:`iri`.
 
     Returns
@@ -551,14 +650,14 @@ def continuous_iri(profile: Profile, base_length, *, start=None, init: str = "e1
         raise TypeError(f"profile must be a Profile, got {type(profile).__name__}")
     factor = _unit_factor(unit)
     base_length = check.positive("base_length", base_length)
-    rs, steps, _, _ = _simulate([profile], start=start, init=init,
-                                moving_average=moving_average)
+    run, steps, _, _ = _simulate([profile], start=start, init=init,
+                                 moving_average=moving_average, backend=backend)
     dx = steps.dx
     m = round(base_length / dx)
     if m < 1 or m > steps.n:
         raise ValueError(f"base_length must be between {dx:g} m and the counted length "
                          f"{steps.n * dx:g} m, got {base_length:g}")
-    cs = np.concatenate([[0.0], np.cumsum(rs[0])])
+    cs = np.concatenate([[0.0], np.cumsum(run.slopes()[0])])
     values = (cs[m:] - cs[:-m]) / m * factor
     lo = steps.at(np.arange(steps.n - m + 1))
     df = pd.DataFrame({"station": lo + 0.5 * m * dx, "start": lo, "end": lo + m * dx,
