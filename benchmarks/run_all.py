@@ -363,20 +363,29 @@ def bench_dask(quick):
     if sweep is None or "client" not in inspect.signature(sweep).parameters:
         return [row(name=name, baseline="", vbictl="not available yet", ratio=float("nan"),
                      accuracy="", target=">= 1.7x", met=None)]
+    from contextlib import ExitStack
+
     from dask.distributed import Client, LocalCluster
 
-    n = 16 if quick else 32
+    # big enough that the scheduler's fixed costs (~0.1 s a sweep) do not decide the
+    # ratio: about 3 s on one worker (16,384 crossings), 1 s with --quick
+    n = 32 if quick else 64
     grid = {"bridge_frequency": np.linspace(2.0, 6.0, n), "vehicle_mass": np.linspace(1e4, 4e4, n),
             "speed": np.linspace(15.0, 30.0, 4)}
     cells = n * n * 4
-    times, results = {}, {}
-    for workers in (1, 2):
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
-            sweep({"speed": [20.0, 25.0]}, client=client)  # workers import and load kernels
-            t, _, ds = timed(lambda: sweep(grid, client=client),
-                             repeat=1 if quick else 2)
-        times[workers], results[workers] = t, ds
+    times, results = {1: np.inf, 2: np.inf}, {}
+    with ExitStack() as stack:
+        clients = {}
+        for workers in (1, 2):
+            cluster = stack.enter_context(LocalCluster(n_workers=workers, threads_per_worker=1,
+                                                       processes=True, dashboard_address=None))
+            clients[workers] = stack.enter_context(Client(cluster))
+            sweep({"speed": [20.0, 25.0]}, client=clients[workers])  # import, load kernels
+        # alternate the two so that a burst of load on the shared machine hits both alike
+        for _ in range(2 if quick else 3):
+            for workers, client in clients.items():
+                t, _, results[workers] = timed(lambda c=client: sweep(grid, client=c), repeat=1)
+                times[workers] = min(times[workers], t)
     same = float(np.nanmax(np.abs(results[1]["daf"].values - results[2]["daf"].values)))
     ratio = times[1] / times[2]
     return [row(name=f"dask: sweep of {cells} cells, 2 workers vs 1",

@@ -49,10 +49,15 @@ from .simulate import batch_crossings
 from .units import ft, inch, slinch
 from .vehicles import SprungMass
 
-__all__ = ["AASHTO_IM", "METRICS", "Scenario", "monte_carlo", "summarize", "sweep"]
+__all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "Scenario", "monte_carlo", "summarize", "sweep"]
 
 #: AASHTO LRFD dynamic load allowance for most components (Table 3.6.2.1-1): IM = 33 %.
 AASHTO_IM = 0.33
+
+#: Cells per vectorised batch by default: per crossing, batches of 512 ran 1.3x faster
+#: than batches of 4096 (whose working set outgrows the CPU's caches) and 1.08x
+#: faster than batches of 256 (fixed costs per batch), on a 16,384-cell sweep.
+DEFAULT_CHUNK = 512
 
 #: The metrics of a sweep: name -> (units, description).
 METRICS = {
@@ -260,11 +265,10 @@ def _run_cells(scenario, cells, options, *, chunk_size, client, checkpoint, show
                desc) -> dict:
     """Run parameter dicts in chunks (in process or on dask, resumable) -> flat metric arrays."""
     if chunk_size is None:
-        if client is None:
-            chunk_size = 256
-        else:
+        chunk_size = DEFAULT_CHUNK
+        if client is not None:  # at least about four tasks per worker, to balance the load
             workers = max(1, len(client.scheduler_info()["workers"]))
-            chunk_size = max(16, math.ceil(len(cells) / (4 * workers)))
+            chunk_size = min(chunk_size, max(16, math.ceil(len(cells) / (4 * workers))))
     chunk_size = check.positive_int("chunk_size", chunk_size)
     chunks = [cells[i:i + chunk_size] for i in range(0, len(cells), chunk_size)]
     results: dict[int, dict] = {}
@@ -344,8 +348,8 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: str = "model"
     dt : float, optional
         Largest time step (s), as in :func:`~vbictl.crossing_response`.
     chunk_size : int, optional
-        Cells per vectorised batch (default 256, or enough for about four
-        tasks per dask worker).
+        Cells per vectorised batch (default :data:`DEFAULT_CHUNK`, or fewer
+        so that each dask worker gets about four tasks).
     client : dask.distributed.Client, optional
         Run the chunks on this cluster (nothing is started implicitly).
     checkpoint : path, optional
