@@ -216,7 +216,9 @@ def bench_batch(quick):
                                       dt=dt).time
         ref = beam_reference(bridges[i], vehicles[i], profile, v, start, t_eval)
         errs.append(abs(result["max_displacement"][i] / np.max(np.abs(ref["w_mid"])) - 1))
-        errs.append(abs(result["max_contact_force"][i] / np.max(ref["contact"]) - 1))
+        # the batch's extremes count both sides of every node (left limits too)
+        ref_contact = np.maximum(ref["contact"], ref["contact_left"])
+        errs.append(abs(result["max_contact_force"][i] / np.max(ref_contact) - 1))
     acc = f"peaks {max(errs):.1e} rel."
     name = f"batch: {B} x {S} steps, 1 mode + sprung mass"
     return [

@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ._numba_codegen import FASTMATH, compile_generated, slp_vectorized
+from ._numba_codegen import FASTMATH, compile_generated
 
 #: Members per tile: with up to ~30 states, the tile's six work arrays
 #: (6 x 30 x 128 doubles = 180 kB) stay in L1/L2; for the common 4-state
@@ -418,7 +418,7 @@ def _special_kernel(*key):
     if key in _SPECIAL:
         return _SPECIAL[key]
     kernel = compile_generated(_gen_source(*key),
-                               label=f"vbictl._engine_numba (SLP) for the layout {key}")
+                               label=f"vbictl._engine_numba for the layout {key}")
     _SPECIAL[key] = kernel
     return kernel
 
@@ -463,13 +463,14 @@ def run_special(P, window, lanes=None) -> dict:
     else:
         R = np.ascontiguousarray(np.swapaxes(P.r, 2, 3), dtype=float)
         G = np.ascontiguousarray(np.swapaxes(P.g, 2, 3), dtype=float)
-    with slp_vectorized():  # packs the lanes into SIMD registers: ~15 % faster
-        kernel(np.ascontiguousarray(P.h, dtype=float), np.ascontiguousarray(P.phi, dtype=float),
-               np.ascontiguousarray(P.dphi, dtype=float), R, G,
-               np.ascontiguousarray(P.phi_out, dtype=float), batch_last(1.0 / M),
-               batch_last(P.C / M), batch_last(P.K / M), batch_last(P.speed),
-               batch_last(P.vehicle), batch_last(P.accel), batch_last(P.W), y, window, coupled,
-               w_max, w_min, w_win, c_max, c_min, a_max, cl_max, cl_min, al_max)
+    # Compiled without LLVM's SLP vectorizer (numba's default): it made this kernel
+    # faster for 10 modes but up to 1.9x slower for 1-5 modes or 4 vehicles.
+    kernel(np.ascontiguousarray(P.h, dtype=float), np.ascontiguousarray(P.phi, dtype=float),
+           np.ascontiguousarray(P.dphi, dtype=float), R, G,
+           np.ascontiguousarray(P.phi_out, dtype=float), batch_last(1.0 / M),
+           batch_last(P.C / M), batch_last(P.K / M), batch_last(P.speed),
+           batch_last(P.vehicle), batch_last(P.accel), batch_last(P.W), y, window, coupled,
+           w_max, w_min, w_win, c_max, c_min, a_max, cl_max, cl_min, al_max)
     return {"w_max": w_max[:, :B].T, "w_min": w_min[:, :B].T,
             "w_abs_max_window": w_win[:, :B].T, "contact_max": c_max[:, :B].T,
             "contact_min": c_min[:, :B].T, "accel_abs_max": a_max[:, :B].T,
