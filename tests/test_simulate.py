@@ -287,6 +287,31 @@ def test_batch_equals_single_runs():
         assert np.allclose(res["final_state"][i], one.final_state, rtol=1e-9, atol=1e-15)
 
 
+@pytest.mark.parametrize("vehicle_kind, n_modes", [("sprung", 1), ("truck", 3)])
+def test_batch_static_references_equal_the_single_ones(vehicle_kind, n_modes):
+    # batch_crossings takes every member's static reference at once: a closed form for
+    # one axle and one mode, else BLAS products in blocks of members (150 members
+    # cross a block boundary). Each must equal static_reference of that member alone.
+    from vbictl.simulate import _static_references, static_reference
+
+    rng = np.random.default_rng(4)
+    B, L = 150, 25.0
+    bridges = [vb.SimplySupportedBeam.from_frequency(L, f, mass=m, n_modes=n_modes)
+               for f, m in zip(rng.uniform(2, 6, B), rng.uniform(5e4, 2e5, B))]
+    if vehicle_kind == "sprung":
+        vehicles = [vb.SprungMass.from_frequency(m, 3.0, 0.1) for m in rng.uniform(5e3, 3e4, B)]
+    else:
+        vehicles = [vb.TwoAxleTruck(m, 8 * m, 5.0, 2.5, 4e5, 1e4, 4e5, 1e4)
+                    for m in rng.uniform(1e4, 3e4, B)]
+    pts = np.array([0.3 * L, 0.5 * L])
+    loads = np.stack([v.linear_model().static_load for v in vehicles])
+    K = np.stack([b.modal_stiffness for b in bridges])
+    got = _static_references(bridges, vehicles, loads, K, "model", pts)
+    want = np.array([[static_reference(b, v, "model", p) for p in pts]
+                     for b, v in zip(bridges, vehicles, strict=True)])
+    np.testing.assert_allclose(got, want, rtol=1e-13)
+
+
 def test_batch_with_a_profile_per_member():
     bridge = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=5e4)
     veh = vb.SprungMass.from_frequency(5e3, 3.0, 0.1)

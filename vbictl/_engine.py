@@ -177,8 +177,11 @@ def _run_numpy(P: EngineProblem, record: str, window):
 
 def vehicle_block(lm) -> tuple[np.ndarray, np.ndarray]:
     """``(vehicle, accel)`` engine matrices of a :class:`~vbictl.vehicles.LinearVehicleModel`."""
-    vehicle = np.block([[lm.A, lm.Bz, lm.Bzd], [lm.Cf, lm.Dfz, lm.Dfzd]])
-    accel = np.hstack([lm.Ca, lm.Daz, lm.Dazd])
+    # concatenate, not np.block: this runs once per member of a batch, and np.block's
+    # checks cost ten times the copy for these small matrices
+    vehicle = np.concatenate([np.concatenate([lm.A, lm.Bz, lm.Bzd], axis=1),
+                              np.concatenate([lm.Cf, lm.Dfz, lm.Dfzd], axis=1)], axis=0)
+    accel = np.concatenate([lm.Ca, lm.Daz, lm.Dazd], axis=1)
     return vehicle, accel
 
 

@@ -22,6 +22,7 @@ deflection is upward positive; the contact force is compressive positive.
 from __future__ import annotations
 
 import warnings
+from dataclasses import dataclass
 
 import control as ct
 import numpy as np
@@ -248,29 +249,48 @@ def _x_end(bridge, vehicle, speed, bridge_start, duration, until, profile):
 
 
 def _initial_state(bridge, vehicle, profile, speed, bridge_start, initial_state):
-    n = bridge.n_modes
-    lm = vehicle.linear_model()
-    nv = lm.A.shape[0]
-    if initial_state is None:
-        bridge_state = np.zeros(2 * n)
-    else:
-        init = check.finite_array("initial_state", initial_state, ndim=1)
-        if init.size == 2 * n + nv:
-            return init.copy()
-        if init.size != 2 * n:
-            raise ValueError(
-                f"initial_state must have {2 * n + nv} values (bridge and vehicle states) or "
-                f"{2 * n} (bridge only; the vehicle then starts in equilibrium); got {init.size}")
-        bridge_state = init
-    # Vehicle in static equilibrium riding its contact point at x = 0.
-    axles = _axles(vehicle)
-    r, g = _profile_tables(profile, np.array([0.0]), axles)
-    s = -axles[0] - bridge_start
-    phi, dphi = bridge.shape(s), axles[1][:, None] * bridge.shape_slope(s)
-    q, qd = bridge_state[:n], bridge_state[n:]
-    zc = r[0] + phi @ q
-    zcd = speed * (g[0] + dphi @ q) + phi @ qd
-    return np.concatenate([bridge_state, vehicle.equilibrium_state(zc, zcd)])
+    start = _StartContact.of(bridge, vehicle, bridge_start)
+    r, g = _profile_tables(profile, np.array([0.0]), start.axles)
+    return start.state(vehicle, vehicle.n_states, r[0], g[0], speed, initial_state)
+
+
+@dataclass(frozen=True)
+class _StartContact:
+    """The axles' mode shapes at the start (front axle at x = 0), shared by a batch."""
+
+    axles: tuple
+    n: int
+    phi: np.ndarray   # (na, n)
+    dphi: np.ndarray  # (na, n), times each axle's speed ratio
+
+    @classmethod
+    def of(cls, bridge, vehicle, bridge_start):
+        axles = _axles(vehicle)
+        s = -axles[0] - bridge_start
+        return cls(axles, bridge.n_modes, bridge.shape(s),
+                   axles[1][:, None] * bridge.shape_slope(s))
+
+    def state(self, vehicle, nv, r0, g0, speed, initial_state):
+        """The full initial state: ``initial_state`` if complete, else the vehicle in static
+        equilibrium riding its contact points (road ``r0``, slope ``g0``) on the bridge
+        state given (default at rest)."""
+        n = self.n
+        if initial_state is None:
+            bridge_state = np.zeros(2 * n)
+        else:
+            init = check.finite_array("initial_state", initial_state, ndim=1)
+            if init.size == 2 * n + nv:
+                return init.copy()
+            if init.size != 2 * n:
+                raise ValueError(
+                    f"initial_state must have {2 * n + nv} values (bridge and vehicle states) "
+                    f"or {2 * n} (bridge only; the vehicle then starts in equilibrium); got "
+                    f"{init.size}")
+            bridge_state = init
+        q, qd = bridge_state[:n], bridge_state[n:]
+        zc = r0 + self.phi @ q
+        zcd = speed * (g0 + self.dphi @ q) + self.phi @ qd
+        return np.concatenate([bridge_state, vehicle.equilibrium_state(zc, zcd)])
 
 
 # --------------------------------------------------------------------------- results
@@ -544,14 +564,21 @@ def _static_references(bridges, vehicles, loads, K, static, pts) -> np.ndarray:
         return np.array([[static_reference(b, v, static, p) for p in pts]
                          for b, v in zip(bridges, vehicles)])
     ref_b, axles = bridges[0], _axles(vehicles[0])
-    out = np.empty((len(bridges), len(pts)))
+    B = len(bridges)
+    out = np.empty((B, len(pts)))
+    per_member = (loads[:, :, None] / K[:, None, :]).reshape(B, -1)
     for k, at in enumerate(pts):
         s = _static_positions(ref_b.length, axles, at)
-        shapes = ref_b.shape(s) * ref_b.shape(at)  # (P, na, n)
-        # w[b, p] = sum_a sum_j shapes[p, a, j] loads[b, a] / K[b, j], as one BLAS product
-        per_member = (loads[:, :, None] / K[:, None, :]).reshape(len(bridges), -1)
-        w = per_member @ shapes.reshape(shapes.shape[0], -1).T
-        out[:, k] = np.max(np.abs(w), axis=1)
+        shapes = (ref_b.shape(s) * ref_b.shape(at)).reshape(s.shape[0], -1)  # (P, na n)
+        if shapes.shape[1] == 1:  # one axle, one mode: the peak of the one shape
+            out[:, k] = np.abs(per_member[:, 0]) * np.max(np.abs(shapes))
+            continue
+        # w[b, p] = sum_a sum_j shapes[p, a, j] loads[b, a] / K[b, j]: BLAS products in
+        # blocks of members small enough for the (members, positions) block to stay in cache
+        step = max(1, 2 ** 18 // shapes.shape[0])
+        for b0 in range(0, B, step):
+            w = per_member[b0:b0 + step] @ shapes.T
+            out[b0:b0 + step, k] = np.max(np.abs(w), axis=1)
     return out
 
 
@@ -815,12 +842,12 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     for b, v in zip(bridge_list, vehicle_list):
         _check_models(b, v)
     ref_b, ref_v = bridge_list[0], vehicle_list[0]
-    _check_shared_geometry(bridge_list, vehicle_list)
+    lms = [v.linear_model() for v in vehicle_list]
+    _check_shared_geometry(bridge_list, vehicle_list, [lm.A.shape[0] for lm in lms])
     bridge_start = check.real("bridge_start", bridge_start)
     if isinstance(until, str) and until != "exit":
         raise ValueError("batch_crossings: until must be 'exit' or a station (m)")
     x_end = _x_end(ref_b, ref_v, 1.0, bridge_start, None, until, None)
-    lms = [v.linear_model() for v in vehicle_list]
     blocks = [_engine.vehicle_block(lm) for lm in lms]
     M = np.stack([b.modal_mass for b in bridge_list])
     C = np.stack([b.modal_damping for b in bridge_list])
@@ -843,15 +870,18 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
               (profile_list[:1] if shared_profile else profile_list)]
     r = np.stack([t[0] for t in tables], axis=2)
     g = np.stack([t[1] for t in tables], axis=2)
+    # the start is shared geometry: the shapes once, the road once per distinct profile
+    start = _StartContact.of(ref_b, ref_v, bridge_start)
+    road0 = {id(p): _profile_tables(p, np.array([0.0]), start.axles) for p in distinct}
     if initial_states is None:
-        y0 = np.stack([_initial_state(b, v, p, s_, bridge_start, None) for b, v, p, s_ in
-                       zip(bridge_list, vehicle_list, profile_list, speeds)])
+        rows = [None] * B
     else:
-        init = check.finite_array("initial_states", initial_states, ndim=2)
-        if init.shape[0] != B:
-            raise ValueError(f"initial_states needs {B} rows, got {init.shape[0]}")
-        y0 = np.stack([_initial_state(b, v, p, s_, bridge_start, row) for b, v, p, s_, row in
-                       zip(bridge_list, vehicle_list, profile_list, speeds, init)])
+        rows = check.finite_array("initial_states", initial_states, ndim=2)
+        if rows.shape[0] != B:
+            raise ValueError(f"initial_states needs {B} rows, got {rows.shape[0]}")
+    y0 = np.stack([start.state(v, lm.A.shape[0], *(t[0] for t in road0[id(p)]), s_, row)
+                   for v, lm, p, s_, row in zip(vehicle_list, lms, profile_list, speeds, rows,
+                                                strict=True)])
     problem = _engine.EngineProblem(
         h=np.diff(x), phi=phi, dphi=dphi, r=r, g=g, phi_out=ref_b.shape(pts),
         M=M, C=C, K=K, speed=speeds, vehicle=V, accel=np.stack([blk[1] for blk in blocks]),
@@ -881,7 +911,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     return result
 
 
-def _check_shared_geometry(bridges, vehicles):
+def _check_shared_geometry(bridges, vehicles, n_states):
     ref_b, ref_v = bridges[0], vehicles[0]
     probe = np.linspace(0, ref_b.length, 7)
     ref_shape = ref_b.shape(probe)
@@ -895,13 +925,13 @@ def _check_shared_geometry(bridges, vehicles):
                 or (not by_length and not np.allclose(b.shape(probe), ref_shape))):
             raise ValueError(f"bridges[{i}] differs in type, length or mode shapes from "
                              "bridges[0]; a batch shares its geometry (run separate batches)")
-    ref_n = ref_v.n_states
+    ref_n, ref_off, ref_rho = n_states[0], ref_v.axle_offsets, ref_v.axle_speed_ratios
     for i, v in enumerate(vehicles[1:], 1):
         if v is ref_v:
             continue
-        if (type(v) is not type(ref_v) or v.n_states != ref_n
-                or not np.array_equal(v.axle_offsets, ref_v.axle_offsets)
-                or not np.array_equal(v.axle_speed_ratios, ref_v.axle_speed_ratios)):
+        if (type(v) is not type(ref_v) or n_states[i] != ref_n
+                or not np.array_equal(v.axle_offsets, ref_off)
+                or not np.array_equal(v.axle_speed_ratios, ref_rho)):
             raise ValueError(f"vehicles[{i}] differs in type or axle layout from vehicles[0]; "
                              "a batch shares its geometry (run separate batches)")
 
