@@ -370,11 +370,11 @@ def bench_dask(quick):
     from dask.distributed import Client, LocalCluster
 
     # big enough that the scheduler's fixed costs (~0.1 s a sweep) do not decide the
-    # ratio: about 3 s on one worker (16,384 crossings), 1 s with --quick
-    n = 32 if quick else 64
+    # ratio: about 3 s on one worker (32,768 crossings), 0.8 s with --quick
+    n, speeds = (32, 4) if quick else (64, 8)
     grid = {"bridge_frequency": np.linspace(2.0, 6.0, n), "vehicle_mass": np.linspace(1e4, 4e4, n),
-            "speed": np.linspace(15.0, 30.0, 4)}
-    cells = n * n * 4
+            "speed": np.linspace(15.0, 30.0, speeds)}
+    cells = n * n * speeds
     times, results = {1: np.inf, 2: np.inf}, {}
     with ExitStack() as stack:
         clients = {}
