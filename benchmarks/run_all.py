@@ -27,10 +27,10 @@ iri       ``vbictl.iri`` samples per second (the whole call) against ``numpy.cop
           backend.
 memory    peak resident memory of a 10^6-crossing summary-only run in chunks of 10^4
           (a child process, so earlier rows do not count).
-dask      ``vbictl.sweep`` on a 2-worker dask ``LocalCluster`` against 1 worker, when
-          ``vbictl.sweep`` takes ``client=``.
+dask      ``vbictl.sweep`` of 32,768 cells on a 2-worker dask ``LocalCluster`` against 1
+          worker, and against the same sweep in process (the three alternated).
 
-Run: ``python benchmarks/run_all.py`` (about 10 minutes on 2 shared cores, 5 of them the
+Run: ``python benchmarks/run_all.py`` (about 6 minutes on 2 shared cores, 4 of them the
 python-control crossing, plus ~3 minutes the first time, when numba compiles and caches
 the kernels) or ``--quick`` (2-3 minutes: a coarser crossing profile, fewer members and
 repeats, 10^5 crossings for memory). ``--only batch,iri`` runs some rows.
@@ -383,9 +383,10 @@ def bench_dask(quick):
                                                        processes=True, dashboard_address=None))
             clients[workers] = stack.enter_context(Client(cluster))
             sweep({"speed": [20.0, 25.0]}, client=clients[workers])  # import, load kernels
-        # alternate the two so that a burst of load on the shared machine hits both alike
+        # alternate the three so that a burst of load on the shared machine hits all alike
+        times[0] = np.inf
         for _ in range(2 if quick else 3):
-            for workers, client in clients.items():
+            for workers, client in [(0, None), *clients.items()]:
                 t, _, results[workers] = timed(lambda c=client: sweep(grid, client=c), repeat=1)
                 times[workers] = min(times[workers], t)
     same = float(np.nanmax(np.abs(results[1]["daf"].values - results[2]["daf"].values)))
@@ -393,7 +394,10 @@ def bench_dask(quick):
     return [row(name=f"dask: sweep of {cells} cells, 2 workers vs 1",
                  baseline=f"1 worker {times[1]:.2f} s", vbictl=f"2 workers {times[2]:.2f} s",
                  ratio=ratio, accuracy=f"DAF diff {same:.0e}", target=">= 1.7x",
-                 met=ratio >= 1.7)]
+                 met=ratio >= 1.7),
+            row(name="  same vs in-process (no dask)", baseline=f"in-process {times[0]:.2f} s",
+                 vbictl=f"2 workers {times[2]:.2f} s", ratio=times[0] / times[2], accuracy="",
+                 target="", met=None)]
 
 
 # --------------------------------------------------------------------------- main
