@@ -487,7 +487,7 @@ def iri(profile: Profile, *, segment_length=None, start=None, over=None, init: s
         Unit of the results (1 m/km = 63.36 in/mi).
     backend : {"auto", "numpy", "numba"}
         ``"numba"``: the compiled filter (``pip install vbictl[fast]``), about
-        25x faster on long profiles; ``"numpy"``: :func:`scipy.signal.lfilter`;
+        50x faster on long profiles; ``"numpy"``: :func:`scipy.signal.lfilter`;
         ``"auto"``: numba when importable. They agree to rounding (1e-12).
 
     Returns
