@@ -411,3 +411,25 @@ def test_extremes_count_both_sides_of_each_profile_sample(coupled_case):
     assert fine.max_contact_force == pytest.approx(resp.max_contact_force, rel=1e-6)
     assert fine.max_vehicle_acceleration == pytest.approx(resp.max_vehicle_acceleration,
                                                           rel=1e-6)
+
+
+def test_batch_refuses_members_of_another_geometry():
+    # a batch shares its geometry; the member that differs is named
+    bridge = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=5e4)
+    masses = [vb.SprungMass.from_frequency(1e4, 3.0, 0.1) for _ in range(4)]
+    with pytest.raises(ValueError, match=r"vehicles\[2\] differs in type or axle layout"):
+        vb.batch_crossings(bridge, masses[:2] + [vb.MovingForce(1e5)] + masses[3:], speeds=20.0)
+
+    def pair(gap, ratios=None):
+        return vb.VehicleGroup(masses[:2], offsets=[0.0, gap], speed_ratios=ratios)
+
+    with pytest.raises(ValueError, match=r"vehicles\[3\] differs"):
+        vb.batch_crossings(bridge, [pair(10.0)] * 3 + [pair(12.0)], speeds=20.0)
+    with pytest.raises(ValueError, match=r"vehicles\[1\] differs"):
+        vb.batch_crossings(bridge, [pair(10.0), pair(10.0, [1.0, 0.9])], speeds=20.0)
+    with pytest.raises(ValueError, match=r"bridges\[1\] differs in type, length"):
+        vb.batch_crossings([bridge, vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=5e4)],
+                           masses[0], speeds=20.0)
+    # the same layout in distinct objects is one geometry
+    res = vb.batch_crossings(bridge, [pair(10.0), pair(10.0)], speeds=20.0)
+    assert res["daf"][0] == pytest.approx(res["daf"][1], rel=1e-12)

@@ -275,8 +275,8 @@ class _StartContact:
         equilibrium riding its contact points (road ``r0``, slope ``g0``) on the bridge
         state given (default at rest)."""
         n = self.n
-        if initial_state is None:
-            bridge_state = np.zeros(2 * n)
+        if initial_state is None:  # the bridge at rest: the contact point is the road's
+            return np.concatenate([np.zeros(2 * n), vehicle.equilibrium_state(r0, speed * g0)])
         else:
             init = check.finite_array("initial_state", initial_state, ndim=1)
             if init.size == 2 * n + nv:
@@ -925,15 +925,18 @@ def _check_shared_geometry(bridges, vehicles, n_states):
                 or (not by_length and not np.allclose(b.shape(probe), ref_shape))):
             raise ValueError(f"bridges[{i}] differs in type, length or mode shapes from "
                              "bridges[0]; a batch shares its geometry (run separate batches)")
-    ref_n, ref_off, ref_rho = n_states[0], ref_v.axle_offsets, ref_v.axle_speed_ratios
-    for i, v in enumerate(vehicles[1:], 1):
-        if v is ref_v:
-            continue
-        if (type(v) is not type(ref_v) or n_states[i] != ref_n
-                or not np.array_equal(v.axle_offsets, ref_off)
-                or not np.array_equal(v.axle_speed_ratios, ref_rho)):
-            raise ValueError(f"vehicles[{i}] differs in type or axle layout from vehicles[0]; "
-                             "a batch shares its geometry (run separate batches)")
+    # one vectorised comparison of the axle layouts (this runs for every member)
+    ref_type, ref_n, ref_na = type(ref_v), n_states[0], ref_v.n_axles
+    same = [type(v) is ref_type and n == ref_n and v.n_axles == ref_na
+            for v, n in zip(vehicles, n_states, strict=True)]
+    if all(same):
+        offsets = np.array([v.axle_offsets for v in vehicles], dtype=float)
+        ratios = np.array([v.axle_speed_ratios for v in vehicles], dtype=float)
+        same = (np.all(offsets == offsets[0], axis=1) & np.all(ratios == ratios[0], axis=1))
+    if not np.all(same):
+        i = int(np.argmin(same))
+        raise ValueError(f"vehicles[{i}] differs in type or axle layout from vehicles[0]; "
+                         "a batch shares its geometry (run separate batches)")
 
 
 # --------------------------------------------------------------------------- the notes' scheme
