@@ -189,7 +189,11 @@ def batch_problem(B, seed=0, steps=5000):
 
 def bench_batch(quick):
     B = 2000 if quick else 10000
-    problem, kwargs, result, models, (_, c_total) = batch_problem(B)
+    batch_problem(16)  # load the kernel from numba's disk cache: not part of the set-up
+    problem, kwargs, result, models, _ = batch_problem(B)
+    bridges, vehicles, profile, v, start, dt = models
+    _, c_total, _ = timed(lambda: vb.batch_crossings(bridges, vehicles, profile, v,
+                                                     bridge_start=start, dt=dt), repeat=2)
     S = problem.h.size
     record = {"record": "summary", "window": kwargs.get("window")}
     backend = _engine.resolve_backend("auto")
@@ -209,7 +213,6 @@ def bench_batch(quick):
     # accuracy: peaks of a few members against the tight reference at the batch's nodes
     # (one speed and one dt: the grid of a single crossing with that dt). Node values
     # are one-sided limits where the profile slope jumps, defined alike in both.
-    bridges, vehicles, profile, v, start, dt = models
     errs = []
     for i in range(2 if quick else 5):
         t_eval = vb.crossing_response(bridges[i], vehicles[i], profile, v, bridge_start=start,
