@@ -277,20 +277,17 @@ class _StartContact:
         n = self.n
         if initial_state is None:  # the bridge at rest: the contact point is the road's
             return np.concatenate([np.zeros(2 * n), vehicle.equilibrium_state(r0, speed * g0)])
-        else:
-            init = check.finite_array("initial_state", initial_state, ndim=1)
-            if init.size == 2 * n + nv:
-                return init.copy()
-            if init.size != 2 * n:
-                raise ValueError(
-                    f"initial_state must have {2 * n + nv} values (bridge and vehicle states) "
-                    f"or {2 * n} (bridge only; the vehicle then starts in equilibrium); got "
-                    f"{init.size}")
-            bridge_state = init
-        q, qd = bridge_state[:n], bridge_state[n:]
+        init = check.finite_array("initial_state", initial_state, ndim=1)
+        if init.size == 2 * n + nv:
+            return init.copy()
+        if init.size != 2 * n:
+            raise ValueError(
+                f"initial_state must have {2 * n + nv} values (bridge and vehicle states) or "
+                f"{2 * n} (bridge only; the vehicle then starts in equilibrium); got {init.size}")
+        q, qd = init[:n], init[n:]
         zc = r0 + self.phi @ q
         zcd = speed * (g0 + self.dphi @ q) + self.phi @ qd
-        return np.concatenate([bridge_state, vehicle.equilibrium_state(zc, zcd)])
+        return np.concatenate([init, vehicle.equilibrium_state(zc, zcd)])
 
 
 # --------------------------------------------------------------------------- results

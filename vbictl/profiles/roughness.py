@@ -21,9 +21,9 @@ absolute suspension travel per unit distance of the golden car
 The recursion runs on the decoupled modes of ``ST``: with numba installed, as
 a compiled kernel that filters stretches of a track side by side in SIMD
 lanes (:mod:`vbictl.profiles._iri_numba`); otherwise as linear filters
-(:func:`scipy.signal.lfilter`, one second-order filter per complex pair with
-the initial state mapped to its initial conditions), so no Python loop runs
-over the samples either way.
+(:func:`scipy.signal.lfilter`, one complex first-order filter per pair of
+modes, with the initial state mapped to its initial condition), so no Python
+loop runs over the samples either way.
 """
 
 from __future__ import annotations
@@ -120,8 +120,8 @@ class _Modes:
     ``sum_m c_m q_m``. For the compiled kernel, ``coef`` and ``to_w`` hold the
     two complex modes as ``w = 2 c q`` (so the output is ``Re w1 + Re w2``):
     ``coef = [Re lam, Im lam, Re g, Im g]`` per mode with ``g = 2 c beta``, and
-    ``to_w`` maps ``x`` to ``[Re w1, Im w1, Re w2, Im w2]``; ``warm`` is the
-    kernel's warm-up (:func:`vbictl.profiles._iri_numba._prepared`).
+    ``to_w`` maps ``x`` to ``[Re w1, Im w1, Re w2, Im w2]`` (both None if the
+    modes were not two complex pairs; the numpy filter then runs).
     """
 
     lam: np.ndarray
