@@ -382,3 +382,21 @@ def test_over_accepts_open_ends():
     closed = iri(p, over=(30.0, p.end)).value
     assert iri(p, over=(30.0, None)).value == closed
     assert iri(p, over=(None, 200.0)).value == iri(p, over=(0.0, 200.0)).value
+
+
+@needs_numba
+def test_slp_switch_is_restored(monkeypatch):
+    # the IRI kernel compiles with numba's SLP vectorizer on; numba's setting is restored
+    # afterwards, also after an error, and a numba without the setting is left alone
+    from numba.core import config
+
+    from vbictl._numba_codegen import slp_vectorized
+
+    monkeypatch.setattr(config, "SLP_VECTORIZE", 0)
+    with pytest.raises(RuntimeError), slp_vectorized():
+        assert config.SLP_VECTORIZE == 1
+        raise RuntimeError
+    assert config.SLP_VECTORIZE == 0
+    monkeypatch.delattr(config, "SLP_VECTORIZE")
+    with slp_vectorized():
+        assert not hasattr(config, "SLP_VECTORIZE")

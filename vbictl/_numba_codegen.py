@@ -79,7 +79,10 @@ def slp_vectorized():
     keeps the vectorised code, also in its on-disk cache; the setting is
     restored on exit.
     """
-    saved = _numba_config.SLP_VECTORIZE
+    saved = getattr(_numba_config, "SLP_VECTORIZE", None)
+    if saved is None:  # a numba without the setting: compile as it would anyway
+        yield
+        return
     _numba_config.SLP_VECTORIZE = 1
     try:
         yield
