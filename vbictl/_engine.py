@@ -108,6 +108,25 @@ def run(P: EngineProblem, *, record: str = "full", window=None, backend: str = "
     return _run_numpy(P, record, window)
 
 
+#: The running extremes a summary run keeps per member: name, what its rows are (the
+#: output points, the axles or the acceleration rows) and the value it starts from, in
+#: the order the numba kernels take them.
+SUMMARY_EXTREMES = (
+    ("w_max", "point", -np.inf), ("w_min", "point", np.inf), ("w_abs_max_window", "point", 0.0),
+    ("contact_max", "axle", -np.inf), ("contact_min", "axle", np.inf),
+    ("accel_abs_max", "accel", 0.0),
+    ("contact_left_max", "axle", -np.inf), ("contact_left_min", "axle", np.inf),
+    ("accel_left_abs_max", "accel", 0.0),
+)
+
+
+def summary_extremes(P: EngineProblem, members: int, rows_first: bool = False) -> dict:
+    """Fresh :data:`SUMMARY_EXTREMES` arrays, ``(members, rows)`` or ``(rows, members)``."""
+    rows = {"point": P.phi_out.shape[0], "axle": P.W.shape[1], "accel": P.accel.shape[1]}
+    return {name: np.full((rows[kind], members) if rows_first else (members, rows[kind]), start)
+            for name, kind, start in SUMMARY_EXTREMES}
+
+
 def _run_numpy(P: EngineProblem, record: str, window):
     """The pure-numpy engine: one vectorised RK4 step over the batch per grid step."""
     S = P.h.size
@@ -120,17 +139,7 @@ def _run_numpy(P: EngineProblem, record: str, window):
         us = np.empty((S + 1, B, P.vehicle.shape[2]))
         fs = np.empty((S + 1, B, P.W.shape[1]))
     else:
-        n_out = P.phi_out.shape[0]
-        na = P.W.shape[1]
-        summary = {
-            "w_max": np.full((B, n_out), -np.inf), "w_min": np.full((B, n_out), np.inf),
-            "w_abs_max_window": np.zeros((B, n_out)),
-            "contact_max": np.full((B, na), -np.inf), "contact_min": np.full((B, na), np.inf),
-            "accel_abs_max": np.zeros((B, P.accel.shape[1])),
-            "contact_left_max": np.full((B, na), -np.inf),
-            "contact_left_min": np.full((B, na), np.inf),
-            "accel_left_abs_max": np.zeros((B, P.accel.shape[1])),
-        }
+        summary = summary_extremes(P, B)
 
     def note_left(u, f):
         # Left limits at the step's end node: the profile slope (so the damper

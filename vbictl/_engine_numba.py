@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ._engine import summary_extremes
 from ._numba_codegen import FASTMATH, compile_generated
 
 #: Members per tile: with up to ~30 states, the tile's six work arrays
@@ -201,8 +202,6 @@ def run_kernel(P, full: bool, window) -> dict:
     B = P.M.shape[0]
     na = P.W.shape[1]
     nu = P.vehicle.shape[2]
-    n_out = P.phi_out.shape[0]
-    n_acc = P.accel.shape[1]
 
     def batch_last(a):
         return np.ascontiguousarray(np.moveaxis(np.asarray(a, dtype=float), 0, -1))
@@ -213,12 +212,7 @@ def run_kernel(P, full: bool, window) -> dict:
             np.empty((S + 1, na, B))
     else:
         ys = us = fs = np.empty((1, 1, 1))
-    w_max, w_min = np.full((n_out, B), -np.inf), np.full((n_out, B), np.inf)
-    w_win = np.zeros((n_out, B))
-    c_max, c_min = np.full((na, B), -np.inf), np.full((na, B), np.inf)
-    a_max = np.zeros((n_acc, B))
-    cl_max, cl_min = np.full((na, B), -np.inf), np.full((na, B), np.inf)
-    al_max = np.zeros((n_acc, B))
+    extremes = summary_extremes(P, B, rows_first=True)
     window = np.ones(S + 1, dtype=np.bool_) if window is None else np.asarray(window, bool)
     M = np.asarray(P.M, float)
     _kernel(np.ascontiguousarray(P.h, dtype=float), np.ascontiguousarray(P.phi, dtype=float),
@@ -228,14 +222,11 @@ def run_kernel(P, full: bool, window) -> dict:
             np.ascontiguousarray(P.phi_out, dtype=float), batch_last(1.0 / M),
             batch_last(P.C / M), batch_last(P.K / M), np.ascontiguousarray(P.speed, dtype=float),
             batch_last(P.vehicle), batch_last(P.accel), batch_last(P.W), y, window, full,
-            ys, us, fs, w_max, w_min, w_win, c_max, c_min, a_max, cl_max, cl_min, al_max)
+            ys, us, fs, *extremes.values())
     if full:
         return {"y": np.moveaxis(ys, 2, 1), "u": np.moveaxis(us, 2, 1),
                 "f": np.moveaxis(fs, 2, 1)}
-    return {"w_max": w_max.T, "w_min": w_min.T, "w_abs_max_window": w_win.T,
-            "contact_max": c_max.T, "contact_min": c_min.T, "accel_abs_max": a_max.T,
-            "contact_left_max": cl_max.T, "contact_left_min": cl_min.T,
-            "accel_left_abs_max": al_max.T, "final_state": y.T}
+    return {**{k: v.T for k, v in extremes.items()}, "final_state": y.T}
 
 
 # --------------------------------------------------------------------------- specialised kernels
@@ -450,12 +441,7 @@ def run_special(P, window, lanes=None) -> dict:
 
     y = batch_last(P.y0)
     M = np.asarray(P.M, float)
-    w_max, w_min = np.full((n_out, Bpad), -np.inf), np.full((n_out, Bpad), np.inf)
-    w_win = np.zeros((n_out, Bpad))
-    c_max, c_min = np.full((na, Bpad), -np.inf), np.full((na, Bpad), np.inf)
-    a_max = np.zeros((n_acc, Bpad))
-    cl_max, cl_min = np.full((na, Bpad), -np.inf), np.full((na, Bpad), np.inf)
-    al_max = np.zeros((n_acc, Bpad))
+    extremes = summary_extremes(P, Bpad, rows_first=True)
     window = np.ones(S + 1, dtype=np.bool_) if window is None else np.asarray(window, bool)
     coupled = np.any(P.phi != 0, axis=(0, 2, 3)) | np.any(P.dphi != 0, axis=(0, 2, 3))
     if per_member:
@@ -470,9 +456,6 @@ def run_special(P, window, lanes=None) -> dict:
            np.ascontiguousarray(P.phi_out, dtype=float), batch_last(1.0 / M),
            batch_last(P.C / M), batch_last(P.K / M), batch_last(P.speed),
            batch_last(P.vehicle), batch_last(P.accel), batch_last(P.W), y, window, coupled,
-           w_max, w_min, w_win, c_max, c_min, a_max, cl_max, cl_min, al_max)
-    return {"w_max": w_max[:, :B].T, "w_min": w_min[:, :B].T,
-            "w_abs_max_window": w_win[:, :B].T, "contact_max": c_max[:, :B].T,
-            "contact_min": c_min[:, :B].T, "accel_abs_max": a_max[:, :B].T,
-            "contact_left_max": cl_max[:, :B].T, "contact_left_min": cl_min[:, :B].T,
-            "accel_left_abs_max": al_max[:, :B].T, "final_state": y[:, :B].T}
+           *extremes.values())
+    # the padding members are dropped
+    return {**{k: v[:, :B].T for k, v in extremes.items()}, "final_state": y[:, :B].T}
