@@ -1,4 +1,4 @@
-"""Straightedge deviations (rolling, sliding, resting), checks and grinding."""
+"""Straightedge deviations (rolling, sliding, resting) and checks (grinding: test_grinding)."""
 
 from __future__ import annotations
 
@@ -88,58 +88,6 @@ def test_check_straightedge_locates_bumps():
     assert ok.passed and ok.violations.empty
 
 
-def _rough(length=20.0, dx=2 * inch, seed=1):
-    return vb.iso8608_profile(length, dx, gd0=2048e-6, seed=seed)
-
-
-@pytest.mark.parametrize("kind", ["rolling", "sliding"])
-def test_grind_meets_criterion_and_optimal_is_least(kind):
-    # Issue 3: after grinding the criterion holds everywhere, the surface is never raised, and
-    # "optimal" removes no more material than "iterative".
-    p = _rough()
-    length, tol = 10 * ft, inch / 8
-    assert not vb.check_straightedge(p, length, tol, kind).passed
-    results = {m: vb.grind(p, length, tol, method=m, kind=kind) for m in ("optimal", "iterative")}
-    for g in results.values():
-        assert g.check().passed
-        assert np.all(g.profile.elevation <= p.elevation)
-        assert np.all(g.depth >= 0)
-        np.testing.assert_allclose(g.depth, p.elevation - g.profile.elevation)
-        assert g.volume == pytest.approx(np.trapezoid(g.depth, dx=p.dx))
-        assert g.max_depth == pytest.approx(g.depth.max())
-        assert 0 < g.ground_length <= p.length + p.dx
-        assert "volume" in g.summary()
-    assert results["optimal"].volume <= results["iterative"].volume * (1 + 1e-9)
-
-
-def test_grind_resting_iterative():
-    p = _rough(length=12.0)
-    g = vb.grind(p, 10 * ft, inch / 8, kind="resting")
-    assert g.check().passed
-    assert np.all(g.depth >= 0)
-    with pytest.raises(ValueError, match="optimal"):
-        vb.grind(p, 10 * ft, inch / 8, method="optimal", kind="resting")
-
-
-def test_grind_passing_profile_is_unchanged():
-    p = Profile(np.linspace(0.0, 0.1, 200), dx=0.05)
-    for method in ("optimal", "iterative"):
-        g = vb.grind(p, 10 * ft, inch / 8, method=method)
-        assert g.volume == 0.0 and g.ground_length == 0.0
-        np.testing.assert_array_equal(g.profile.elevation, p.elevation)
-
-
-def test_grind_max_depth():
-    p = _rough()
-    g = vb.grind(p, 10 * ft, inch / 8, method="optimal")
-    capped = vb.grind(p, 10 * ft, inch / 8, method="optimal", max_depth=1.01 * g.max_depth)
-    assert capped.max_depth <= 1.01 * g.max_depth * (1 + 1e-9)
-    with pytest.raises(ValueError, match="max_depth"):
-        vb.grind(p, 10 * ft, inch / 8, method="optimal", max_depth=0.1 * g.max_depth)
-    with pytest.raises(ValueError, match="max_depth"):
-        vb.grind(p, 10 * ft, inch / 8, method="iterative", max_depth=0.1 * g.max_depth)
-
-
 def test_bad_input():
     p = _cosine(8.0)
     with pytest.raises(ValueError, match="kind"):
@@ -152,27 +100,13 @@ def test_bad_input():
         vb.check_straightedge(p, L, 0.0)
     with pytest.raises(TypeError, match="Profile"):
         vb.straightedge_deviation(np.zeros(10), L)
-    with pytest.raises(ValueError, match="method"):
-        vb.grind(p, L, 0.003, method="greedy")
 
 
-def test_plots():
+def test_plot():
     import matplotlib.pyplot as plt
 
-    p = _rough(length=10.0)
+    p = vb.iso8608_profile(10.0, 2 * inch, gd0=2048e-6, seed=1)
     res = vb.check_straightedge(p, 10 * ft, inch / 8)
     cplt = res.plot(distance_unit="ft", deviation_unit="in")
     assert len(cplt.figure.axes[0].patches) == len(res.violations)  # one span per violation
     plt.close(cplt.figure)
-    cplt = vb.grind(p, 10 * ft, inch / 8, method="optimal").plot(elevation_unit="in")
-    assert cplt.axes.shape == (2, 1)
-    plt.close(cplt.figure)
-
-
-def test_optimal_grinding_of_a_long_profile():
-    # 20001 samples, about 12000 rolling positions out of tolerance: one LP with all 2 x 19939
-    # rows (constraint generation on it hit HiGHS round-off trouble before).
-    p = vb.iso8608_profile(1000.0, 0.05, road_class="C", seed=42)
-    g = vb.grind(p, 10 * ft, inch / 8, method="optimal")
-    assert g.check().passed and np.all(g.depth >= 0)
-    assert g.volume <= vb.grind(p, 10 * ft, inch / 8).volume

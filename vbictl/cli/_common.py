@@ -53,3 +53,25 @@ def read_profile_file(path, args) -> list:
         delimiter = "," if "," in first else None
     return [read_profile_csv(path, args.distance_unit or "in", args.elevation_unit or "in",
                              resample=dx, delimiter=delimiter)]
+
+
+def add_machine_arguments(parser) -> None:
+    """The grinding machine's options (:class:`vbictl.GrindingMachine`)."""
+    parser.add_argument("--wheelbase", default="12ft", metavar="L",
+                        help="grinding machine's bogie wheelbase (default 12ft, the least "
+                             "Maryland SHA 509 allows)")
+    parser.add_argument("--pass-depth", default="0.25in", metavar="D",
+                        help="largest depth the machine cuts in one pass (default 0.25in)")
+    parser.add_argument("--max-depth", metavar="D",
+                        help="largest total depth of cut, e.g. 0.5in (default no limit)")
+
+
+def machine_from_args(args):
+    """The :class:`vbictl.GrindingMachine` of :func:`add_machine_arguments`' options."""
+    from ..profiles.grinding import GrindingMachine
+
+    return GrindingMachine(
+        wheelbase=parse_quantity(args.wheelbase, name="--wheelbase", default_unit="ft"),
+        depth_per_pass=parse_quantity(args.pass_depth, name="--pass-depth", default_unit="in"),
+        max_depth=(parse_quantity(args.max_depth, name="--max-depth", default_unit="in")
+                   if args.max_depth else None))

@@ -1,17 +1,23 @@
 """``vbictl straightedge FILE``: straightedge check (and grinding) of a profile file.
 
 Only wiring: reading and writing (:mod:`vbictl.profiles.io`), computing
-(:mod:`vbictl.profiles.straightedge`) and printing.
+(:mod:`vbictl.profiles.straightedge`, :mod:`vbictl.profiles.grinding`) and printing.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+from ..profiles.grinding import GRIND_METHODS, grind
 from ..profiles.io import write_erd, write_profile_csv
-from ..profiles.straightedge import KINDS, check_straightedge, grind
+from ..profiles.straightedge import KINDS, check_straightedge
 from ..units import inch, parse_quantity
-from ._common import add_profile_file_arguments, read_profile_file
+from ._common import (
+    add_machine_arguments,
+    add_profile_file_arguments,
+    machine_from_args,
+    read_profile_file,
+)
 
 
 def register(subparsers) -> None:
@@ -40,9 +46,12 @@ def register(subparsers) -> None:
                    help="allowed deviation (default 0.125in)")
     p.add_argument("--kind", choices=KINDS, default="rolling",
                    help="straightedge definition (default rolling)")
-    p.add_argument("--grind", choices=("iterative", "optimal"),
-                   help="simulate grinding with this method")
-    p.add_argument("--max-depth", metavar="DEPTH", help="deepest allowed grinding, e.g. 0.5in")
+    p.add_argument("--grind", choices=GRIND_METHODS,
+                   help="simulate grinding with this method: optimal (the least material a "
+                        "grinding machine can cut), iterative (a heuristic with the machine's "
+                        "cuts) or unconstrained (each sample on its own: a lower bound, not a "
+                        "cuttable surface)")
+    add_machine_arguments(p)
     p.add_argument("--out", metavar="FILE",
                    help="write the ground profile(s) here (.erd, or CSV for one track)")
     add_profile_file_arguments(p, out_note="; also used for --out")
@@ -68,8 +77,7 @@ def run(args) -> int:
     length = parse_quantity(args.length, name="--length", default_unit="ft")
     tolerance = parse_quantity(args.tolerance, name="--tolerance", default_unit="in")
     station = parse_quantity("1" + args.station_unit, name="--station-unit")
-    max_depth = (parse_quantity(args.max_depth, name="--max-depth", default_unit="in")
-                 if args.max_depth else None)
+    machine = machine_from_args(args)
     if args.out and not args.grind:
         raise ValueError("--out needs --grind (it writes the ground profile)")
     if args.max_depth and not args.grind:
@@ -89,10 +97,11 @@ def run(args) -> int:
                   f"{row.station / station:.2f}")
         if args.grind:
             g = grind(profile, length, tolerance, method=args.grind, kind=args.kind,
-                      max_depth=max_depth)
+                      machine=machine)
+            passes = "" if g.passes is None else f" ({g.passes} pass(es))"
             print(f"  grinding ({args.grind}): {g.volume / inch**2:.4g} in^2 per unit width "
                   f"({g.volume:.4g} m^3/m), ground length {g.ground_length / station:.2f} "
-                  f"{args.station_unit}, max depth {g.max_depth / inch:.4f} in")
+                  f"{args.station_unit}, max depth {g.max_depth / inch:.4f} in{passes}")
             ground.append(g.profile)
         failed += not res.passed
     if args.out:

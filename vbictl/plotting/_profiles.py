@@ -13,7 +13,7 @@ import numpy as np
 
 from ..units import parse_quantity
 
-__all__ = ["grind_plot", "spectrum_plot", "straightedge_plot"]
+__all__ = ["grind_plot", "ground_panels", "spectrum_plot", "straightedge_plot"]
 
 
 def _unit(name: str, what: str) -> float:
@@ -165,23 +165,36 @@ def grind_plot(result, *, ax=None, distance_unit: str = "m", elevation_unit: str
     >>> cplt.axes.shape
     (2, 1)
     """
-    du = _unit(distance_unit, "distance_unit")
     eu = _unit(elevation_unit, "elevation_unit")
     fig, axes = _axes(ax, rows=2)
-    x = result.original.distance / du
-    top = list(axes[0].plot(x, result.original.elevation / eu, lw=1, label="original"))
-    top += axes[0].plot(x, result.profile.elevation / eu, lw=1, label="ground")
-    bottom = list(axes[1].plot(x, -result.depth / eu, color="C3", lw=1))
-    axes[1].fill_between(x, -result.depth / eu, 0, color="C3", alpha=0.3)
-    axes[0].set_ylabel(f"elevation ({elevation_unit})")
-    axes[1].set_ylabel(f"removed ({elevation_unit})")
-    axes[1].set_xlabel(f"distance ({distance_unit})")
-    legend = axes[0].legend(loc="upper right", fontsize=8)
-    for a in axes:
-        a.grid(True, alpha=0.3)
+    top, bottom, legend = ground_panels(axes, result.original, result.profile, result.depth,
+                                        distance_unit, elevation_unit)
     fig.suptitle(title if title is not None else
                  f"grinding ({result.method}, {result.kind}): {result.volume * 1e4:.4g} cm$^2$ "
                  f"per unit width, max depth {result.max_depth / eu:.3g} {elevation_unit}")
     lines = np.empty((2, 1), dtype=object)
     lines[0, 0], lines[1, 0] = top, bottom
     return ct.ControlPlot(lines, np.array(axes).reshape(2, 1), fig, legend=legend)
+
+
+def ground_panels(axes, original, ground, depth, distance_unit="m", elevation_unit="mm",
+                  label="ground"):
+    """Draw a ground surface over the original (``axes[0]``) and the depth (``axes[1]``).
+
+    The building block of every grinding figure; returns ``(top lines, bottom lines,
+    legend)``.
+    """
+    du = _unit(distance_unit, "distance_unit")
+    eu = _unit(elevation_unit, "elevation_unit")
+    x = original.distance / du
+    top = list(axes[0].plot(x, original.elevation / eu, lw=0.8, color="0.55", label="original"))
+    top += axes[0].plot(x, ground.elevation / eu, lw=0.9, color="C0", label=label)
+    bottom = list(axes[1].plot(x, -depth / eu, color="C3", lw=0.9))
+    axes[1].fill_between(x, -depth / eu, 0, color="C3", alpha=0.3)
+    axes[0].set_ylabel(f"elevation ({elevation_unit})")
+    axes[1].set_ylabel(f"cut ({elevation_unit})")
+    axes[1].set_xlabel(f"distance ({distance_unit})")
+    legend = axes[0].legend(loc="upper right", fontsize=8, ncol=2)
+    for a in axes[:2]:
+        a.grid(True, alpha=0.3)
+    return top, bottom, legend

@@ -46,6 +46,7 @@ __all__ = [
     "continuous_iri",
     "hri",
     "iri",
+    "iri_gradient",
     "iri_state_transition",
     "mri",
 ]
@@ -157,7 +158,14 @@ def _modes(dx: float) -> _Modes:
 
 
 def _suspension_slopes(u: np.ndarray, x0: np.ndarray, modes: _Modes):
-    """``|x3 - x1|`` after each step of ``x[i+1] = ST x[i] + PR u[i]``, for rows of ``u``.
+    """``|x3 - x1|`` after each step of ``x[i+1] = ST x[i] + PR u[i]``, for rows of ``u``
+    (:func:`_signed_suspension_slopes`, rectified)."""
+    y = _signed_suspension_slopes(u, x0, modes)
+    return np.abs(y, out=y)
+
+
+def _signed_suspension_slopes(u: np.ndarray, x0: np.ndarray, modes: _Modes):
+    """``x3 - x1`` after each step of ``x[i+1] = ST x[i] + PR u[i]``, for rows of ``u``.
 
     ``u`` has shape (tracks, steps), ``x0`` (tracks, 4). Each mode of
     :class:`_Modes` is the first-order filter ``q[i+1] = lam q[i] + beta u[i]``,
@@ -184,7 +192,81 @@ def _suspension_slopes(u: np.ndarray, x0: np.ndarray, modes: _Modes):
             g, lm, w0 = g.real, lm.real, w0.real
         out, _ = lfilter([g], [1.0, -lm], u, axis=-1, zi=(lm * w0)[:, None])
         y += out.real
-    return np.abs(y, out=y)
+    return y
+
+
+def iri_gradient(profile: Profile) -> tuple[float, np.ndarray]:
+    """The IRI of a whole profile and its gradient with respect to the elevations.
+
+    The IRI (ASTM E1926, as :func:`iri` with its defaults: initialisation
+    ``"e1926"``, the 250 mm moving average, every interval counted) is the mean
+    of ``|x3 - x1|`` of a linear filter of the elevations, so it is convex in
+    them; where no step's ``x3 - x1`` is zero it is differentiable and
+    ``iri(z + e) >= iri(z) + gradient @ e`` for every change ``e`` -- the cut that
+    keeps a least-material grind from raising the IRI
+    (:func:`vbictl.profiles.grinding.grind`). The gradient is the adjoint
+    (backward) filter of the steps' signs, as cheap as one IRI.
+
+    Parameters
+    ----------
+    profile : Profile
+
+    Returns
+    -------
+    (float, numpy.ndarray)
+        The IRI (m/m, i.e. m/km / 1000) and its gradient (1/m per metre of
+        elevation at each sample).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.arange(0.0, 100.0, 0.05)
+    >>> p = Profile(0.002 * np.sin(2 * np.pi * x / 10), dx=0.05)
+    >>> value, grad = iri_gradient(p)
+    >>> bool(abs(value * 1e3 - iri(p).value) < 1e-9)
+    True
+    >>> e = np.zeros(x.size); e[700] = 1e-6
+    >>> change = iri(Profile(p.elevation + e, dx=0.05)).value / 1e3 - value
+    >>> bool(abs(change - grad[700] * 1e-6) < 1e-6 * abs(change))
+    True
+    """
+    from scipy.signal import lfilter
+
+    if not isinstance(profile, Profile):
+        raise TypeError(f"profile must be a Profile, got {type(profile).__name__}")
+    z, dx = profile.elevation, profile.dx
+    base = max(1, round(MOVING_AVERAGE_BASE / dx))
+    steps = z.size - base
+    if steps < 1:
+        raise ValueError(f"the profile ({profile.length:g} m) is shorter than the "
+                         f"moving-average base ({base * dx:g} m)")
+    x0 = _init_state([z], dx, "e1926")
+    modes = _modes(dx)
+    u = (z[base:] - z[:-base]) / (base * dx)
+    y = _signed_suspension_slopes(u[None], x0, modes)[0]
+    value = float(np.mean(np.abs(y)))
+    sign = np.sign(y) / steps
+    # d(mean |y|)/du_j = sum_m Re(g_m sum_{i >= j} sign_i lam_m^(i-j)): each mode's filter run
+    # backwards over the signs; the start state enters as lam^(i+1) w0
+    du = np.zeros(steps)
+    ds = 0.0
+    scale = np.abs(modes.lam).max()
+    for m in range(modes.lam.size):
+        lm = modes.lam[m]
+        if lm.imag < -1e-12 * scale:
+            continue
+        weight = 1.0 if abs(lm.imag) <= 1e-12 * scale else 2.0
+        back = lfilter([1.0], [1.0, -lm], sign[::-1].astype(complex))[::-1]
+        du += (weight * modes.c[m] * modes.beta[m] * back).real
+        # w0 = weight c_m q0_m, q0 = inv x0, x0 = [s, 0, s, 0]
+        ds += (weight * modes.c[m] * (modes.inv[m, 0] + modes.inv[m, 2]) * lm * back[0]).real
+    grad = np.zeros(z.size)
+    np.add.at(grad, np.arange(base, z.size), du / (base * dx))
+    np.add.at(grad, np.arange(steps), -du / (base * dx))
+    k = round(INIT_LENGTH / dx)
+    grad[k] += ds / INIT_LENGTH
+    grad[0] -= ds / INIT_LENGTH
+    return value, grad
 
 
 @dataclass

@@ -29,10 +29,8 @@ hold). For a sinusoid of amplitude ``A`` and wavelength ``lambda`` every
 definition gives a largest deviation ``A (1 - cos(pi L / lambda))``: the rolling
 one for any ``lambda``, the sliding and resting ones for ``L <= lambda``.
 
-Grinding (:func:`grind`) lowers the surface -- never adds material -- until a
-criterion ``|d| <= tolerance`` holds everywhere: ``"optimal"`` removes the
-least material by a sparse linear program (HiGHS), which goes beyond ProVAL's
-heuristic grinding simulation; ``"iterative"`` is such a heuristic.
+Grinding to such a criterion, as a machine can cut it, is
+:func:`vbictl.profiles.grinding.grind`.
 """
 
 from __future__ import annotations
@@ -47,19 +45,14 @@ from .profile import Profile
 
 __all__ = [
     "KINDS",
-    "GrindResult",
     "StraightedgeCheck",
     "check_straightedge",
-    "grind",
     "straightedge_deviation",
 ]
 
 #: The straightedge definitions (module docstring).
 KINDS = ("rolling", "sliding", "resting")
 _EPS = 1e-9
-# The iterative heuristic cuts each point out of tolerance to this fraction of the tolerance
-# (a grinder takes a little more than the excess), which ends the passes quickly.
-_AIM = 0.9
 
 
 def _samples(profile: Profile, length) -> tuple[float, int, float]:
@@ -326,61 +319,6 @@ def check_straightedge(profile: Profile, length: float, tolerance: float,
                              kind=kind)
 
 
-@dataclass
-class GrindResult:
-    """Result of :func:`grind`.
-
-    Attributes
-    ----------
-    profile : Profile
-        The ground profile (never above the original).
-    depth : numpy.ndarray
-        Removal depth (m) at each station, >= 0.
-    volume : float
-        Material removed per unit width (m^3/m = m^2): trapezoidal integral of ``depth``.
-    ground_length : float
-        Road length (m) of the stations that were lowered.
-    max_depth : float
-        Largest removal depth (m).
-    original : Profile
-        The profile before grinding.
-    method, kind : str
-        Grinding method and straightedge definition.
-    length, tolerance : float
-        The criterion.
-    iterations : int
-        LP rounds (constraint generation) or heuristic passes.
-    """
-
-    profile: Profile
-    depth: np.ndarray
-    volume: float
-    ground_length: float
-    max_depth: float
-    original: Profile
-    method: str
-    kind: str
-    length: float
-    tolerance: float
-    iterations: int
-
-    def check(self) -> StraightedgeCheck:
-        """The straightedge check of the ground profile."""
-        return check_straightedge(self.profile, self.length, self.tolerance, self.kind)
-
-    def summary(self) -> str:
-        """A short text report (SI units)."""
-        return (f"grinding ({self.method}, {self.kind} straightedge {self.length:g} m, tolerance "
-                f"{self.tolerance:g} m): volume {self.volume:.6g} m^3 per m width, ground length "
-                f"{self.ground_length:.6g} m, max depth {self.max_depth:.6g} m")
-
-    def plot(self, **kwargs):
-        """Profile before and after, and the removal depth."""
-        from .. import plotting
-
-        return plotting.grind_plot(self, **kwargs)
-
-
 def _operator(profile, kind, r, m, f):
     """``(D, own, supports)``: deviation rows, the point each row measures, its chord ends."""
     n = len(profile)
@@ -389,214 +327,3 @@ def _operator(profile, kind, r, m, f):
     else:
         own, op, supports = _sliding_operator(n, r, m, f)
     return op, own, supports
-
-
-def _trapezoid(n, dx):
-    weights = np.full(n, dx)
-    weights[[0, -1]] *= 0.5
-    return weights
-
-
-def _optimal(profile, op, tolerance, max_depth):
-    from scipy.optimize import linprog
-
-    # Solve in units of the tolerance so that HiGHS's feasibility tolerance (1e-7) is
-    # relative to it, and aim 1e-6 inside it so the result passes with round-off.
-    n = len(profile)
-    z = profile.elevation / tolerance
-    limit = 1.0 - 1e-6
-    weights = _trapezoid(n, profile.dx)
-    dz = op @ z
-
-    def worst_rows(dev, exclude=None):
-        # at most 4 n of the most violated rows per round
-        rows = np.flatnonzero(np.abs(dev) > 1.0 - 1e-7)
-        if exclude is not None:
-            rows = np.setdiff1d(rows, exclude)
-        if rows.size > 4 * n:
-            rows = rows[np.argpartition(-np.abs(dev[rows]), 4 * n)[:4 * n]]
-        return np.sort(rows)
-
-    # a few rows per sample (rolling): all at once; many (sliding): constraint generation
-    active = np.arange(op.shape[0]) if op.shape[0] <= 4 * n else worst_rows(dz)
-    depth = np.zeros(n)
-    bounds = (0, None if max_depth is None else max_depth / tolerance)
-    for rounds in range(1, 1001):
-        if active.size == 0:
-            return depth * tolerance, rounds
-        sub = op[active]
-        a_ub = sparse.vstack([-sub, sub], format="csr")
-        b_ub = np.concatenate([limit - dz[active], limit + dz[active]])
-        for solver in ("highs", "highs-ipm", "highs-ds"):  # another when one hits round-off
-            res = linprog(weights, A_ub=a_ub, b_ub=b_ub, bounds=bounds, method=solver)
-            if res.status != 4:
-                break
-        if res.status == 2:
-            raise ValueError(f"no grinding within max_depth = {max_depth:g} m meets the criterion")
-        if res.status != 0:
-            raise RuntimeError(f"linear program failed: {res.message}")
-        depth = np.maximum(res.x, 0.0)  # HiGHS may return -1e-12 for a zero depth
-        dev = dz - op @ depth
-        new = worst_rows(dev, exclude=active)
-        if new.size == 0:
-            return depth * tolerance, rounds
-        active = np.union1d(active, new)
-    raise RuntimeError("constraint generation did not converge in 1000 rounds")
-
-
-def _iterative(z, max_depth, measure):
-    """Cut bumps and the supports of dips down to their targets until nothing is out.
-
-    ``measure(g)`` returns ``(points, targets, supports, support_targets)`` for the
-    surface ``g``: each bump's point and the elevation it is cut to, and each dip's
-    straightedge supports (a COO matrix, one row per dip) with the elevation they are
-    cut to. Every pass only lowers (``g <- min(g, target)``), so the passes converge.
-    """
-    g = z.copy()
-    floor = None if max_depth is None else z - max_depth
-    for passes in range(1, 100_001):
-        points, targets, supports, support_targets = measure(g)
-        if points.size == 0 and support_targets.size == 0:
-            return z - g, passes
-        new = g.copy()
-        np.minimum.at(new, points, targets)
-        np.minimum.at(new, supports.col, support_targets[supports.row])
-        if floor is not None:
-            new = np.maximum(new, floor)
-            if np.array_equal(new, g):
-                raise ValueError(f"the iterative method cannot meet the criterion within "
-                                 f"max_depth = {max_depth:g} m; try method='optimal'")
-        g = new
-    raise RuntimeError("iterative grinding did not converge")
-
-
-def _linear_measure(op, own, supports, limit):
-    def measure(g):
-        dev = op @ g  # chord - point
-        bumps = np.flatnonzero(dev < -limit)
-        dips = np.flatnonzero(dev > limit)
-        aim = _AIM * limit
-        # a bump is cut to aim above its chord; a dip's supports to aim above its floor
-        return (own[bumps], g[own[bumps]] + dev[bumps] + aim, supports[dips].tocoo(),
-                g[own[dips]] + aim)
-    return measure
-
-
-def _resting_measure(r, m, limit):
-    state = {}
-
-    def measure(g):
-        # Only windows touching samples lowered since the last pass can change.
-        if not state:
-            _, worst, worst_at, support = _resting(g, r, m)
-            state.update(g=g.copy(), worst=worst, worst_at=worst_at, support=support)
-        else:
-            changed = np.flatnonzero(g != state["g"])
-            if changed.size:
-                # windows [i, i + m] with i in [j - m, j] for a changed sample j
-                n_win = state["worst"].size
-                marks = np.zeros(n_win + 1, dtype=int)
-                np.add.at(marks, np.maximum(changed - m, 0), 1)
-                np.add.at(marks, np.minimum(changed + 1, n_win), -1)
-                starts = np.flatnonzero(np.cumsum(marks)[:n_win] > 0)
-                _, w_, at_, sup_ = _resting(g, r, m, starts)
-                state["worst"][starts], state["worst_at"][starts] = w_, at_
-                state["support"][starts] = sup_
-                state["g"] = g.copy()
-        worst, worst_at, support = state["worst"], state["worst_at"], state["support"]
-        dips = np.flatnonzero(worst > limit)
-        k = np.repeat(np.arange(dips.size), 2)
-        at = sparse.coo_matrix((np.ones(k.size), (k, support[dips].ravel())),
-                               shape=(dips.size, g.size))
-        empty = np.zeros(0, dtype=int)
-        return empty, np.zeros(0), at, g[worst_at[dips]] + _AIM * limit
-    return measure
-
-
-def grind(profile: Profile, length: float, tolerance: float, method: str = "iterative",
-          kind: str = "rolling", max_depth=None) -> GrindResult:
-    """Lower the surface until a straightedge criterion holds everywhere.
-
-    Material is only ever removed (the result is never above the original).
-
-    ``"optimal"`` solves the linear program: minimise the removed volume
-    ``sum w_i r_i`` (trapezoidal weights) over depths ``0 <= r_i <= max_depth``
-    subject to ``|D (z - r)| <= tolerance`` for every straightedge position, with
-    ``D`` the sparse deviation operator of ``kind`` (rolling: one row per
-    centre station; sliding: one row per chord and point under it). It is
-    solved by HiGHS (:func:`scipy.optimize.linprog`) with constraint generation:
-    for the sliding criterion only the (at most ``4 len(profile)``) worst
-    positions out of tolerance enter at first, and the worst positions each
-    solution still violates are added until none is left: the optimum of the
-    full problem.
-
-    ``"iterative"`` is a ProVAL-like heuristic: each pass cuts every point that
-    stands more than the tolerance above its straightedge line down to 0.9 of
-    the tolerance above it, and for each dip deeper than the tolerance cuts the
-    straightedge's supports down to 0.9 of the tolerance above the dip's
-    bottom, until nothing is out of tolerance. Each pass only lowers the
-    surface, so the passes converge; the result is feasible but not minimal.
-
-    Parameters
-    ----------
-    profile : Profile
-        Elevation in m.
-    length : float
-        Straightedge length (m).
-    tolerance : float
-        Allowed ``|deviation|`` (m), > 0.
-    method : {"iterative", "optimal"}
-        See above.
-    kind : {"rolling", "sliding", "resting"}
-        Straightedge definition; ``"optimal"`` supports ``"rolling"`` and
-        ``"sliding"`` (the resting edge moves with the surface, so that
-        criterion is not linear in it).
-    max_depth : float, optional
-        Largest removal depth (m), > 0; ``ValueError`` when the criterion
-        cannot be met within it.
-
-    Returns
-    -------
-    GrindResult
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from vbictl.units import ft, inch
-    >>> x = np.arange(0, 30.0, 0.0254)
-    >>> p = Profile(0.004 * np.sin(2 * np.pi * x / 6.0), dx=0.0254)
-    >>> g = grind(p, 10 * ft, inch / 8, method="optimal")
-    >>> g.check().passed, bool(np.all(g.profile.elevation <= p.elevation))
-    (True, True)
-    >>> bool(g.volume <= grind(p, 10 * ft, inch / 8).volume)
-    True
-    """
-    check.choice("method", method, ("iterative", "optimal"))
-    check.choice("kind", kind, KINDS)
-    tolerance = check.positive("tolerance", tolerance)
-    if max_depth is not None:
-        max_depth = check.positive("max_depth", max_depth)
-    r, m, f = _samples(profile, length)
-    # aim a hair inside the tolerance so that the result passes the check with round-off
-    limit = tolerance * (1 - 1e-6)
-    if method == "optimal":
-        if kind == "resting":
-            raise ValueError("method='optimal' supports kind='rolling' or 'sliding' (the resting "
-                             "straightedge is not linear in the surface); use method='iterative'")
-        depth, rounds = _optimal(profile, _operator(profile, kind, r, m, f)[0], tolerance,
-                                 max_depth)
-    elif kind == "resting":
-        depth, rounds = _iterative(profile.elevation, max_depth, _resting_measure(r, m, limit))
-    else:
-        measure = _linear_measure(*_operator(profile, kind, r, m, f), limit)
-        depth, rounds = _iterative(profile.elevation, max_depth, measure)
-    ground = profile.elevation - depth
-    out = Profile(ground, dx=profile.dx, start=profile.start, name=profile.name,
-                  metadata={**profile.metadata, "ground": {"method": method, "kind": kind,
-                                                           "length": float(length),
-                                                           "tolerance": tolerance}})
-    weights = _trapezoid(depth.size, profile.dx)
-    return GrindResult(profile=out, depth=depth, volume=float(weights @ depth),
-                       ground_length=float(profile.dx * np.count_nonzero(depth)),
-                       max_depth=float(depth.max()), original=profile, method=method, kind=kind,
-                       length=float(length), tolerance=tolerance, iterations=rounds)
