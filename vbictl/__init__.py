@@ -27,6 +27,9 @@ Events and traffic
 Calibration
     :mod:`vbictl.calibration` -- :func:`calibrate` equivalent-beam factors to a reference,
     :func:`scale_bridge`.
+Remedies
+    :mod:`vbictl.remedies` -- :func:`grind_for_bridge` -> :class:`BridgeGrindResult`, the
+    least machine-cuttable grinding that keeps every vehicle's DAF under a target.
 Assessment (the main job, ``vbictl assess``)
     :func:`assess` -> :class:`Assessment`.
 Studies
@@ -51,6 +54,8 @@ from . import calibration
 from .calibration import CalibrationResult, calibrate, scale_bridge
 from . import frequency
 from .frequency import *  # noqa: F401,F403  (frequency-domain tools, issue 4)
+from . import remedies
+from .remedies import BridgeGrindResult, grind_for_bridge
 from .assessment import Assessment, assess
 from . import studies
 from .studies import Scenario, monte_carlo, summarize, sweep
@@ -68,5 +73,6 @@ __all__ += list(frequency.__all__)
 __all__ += ["VehicleGroup", "TwoAxleTruck", "events", "decoupled_response",
             "moving_load_response", "event_sequence", "platoon_response", "random_traffic"]
 __all__ += ["calibration", "calibrate", "CalibrationResult", "scale_bridge"]
+__all__ += ["remedies", "grind_for_bridge", "BridgeGrindResult"]
 __all__ += ["assess", "Assessment"]
 __all__ += ["studies", "Scenario", "sweep", "monte_carlo", "summarize"]

@@ -200,13 +200,15 @@ def system_matrix(M, C, K, vehicle, speed, phi, dphi) -> np.ndarray:
     ``phi``, ``dphi`` are ``(na, n)`` shape values at the axles; ``vehicle`` is
     the ``(nv + na, nv + 2 na)`` block of :func:`vehicle_block`. ``dy/dt = A y``
     for a flat road and no gravity -- the homogeneous part of :func:`_stage`.
-    ``M``, ``C``, ``K`` (``(..., n)``), ``vehicle`` and ``speed`` may carry the
-    same leading batch dimensions; ``A`` then has them too.
+    ``M``, ``C``, ``K`` (``(..., n)``), ``vehicle``, ``speed`` and ``phi``, ``dphi``
+    (``(..., na, n)``, e.g. every stage point of a grid) may carry leading batch
+    dimensions that broadcast; ``A`` then has them too.
     """
-    na, n = phi.shape
+    na, n = phi.shape[-2:]
     nv = vehicle.shape[-2] - na
     nx = 2 * n + nv
-    batch = np.broadcast_shapes(np.shape(M)[:-1], vehicle.shape[:-2], np.shape(speed))
+    batch = np.broadcast_shapes(np.shape(M)[:-1], vehicle.shape[:-2], np.shape(speed),
+                                phi.shape[:-2])
     speed = np.asarray(speed, dtype=float)[..., None, None]
     T = np.zeros(batch + (nv + 2 * na, nx))  # y -> [x_v; zc; zc_dot]
     T[..., :nv, 2 * n:] = np.eye(nv)
@@ -218,7 +220,7 @@ def system_matrix(M, C, K, vehicle, speed, phi, dphi) -> np.ndarray:
     eye = np.eye(n)
     A = np.zeros(batch + (nx, nx))
     A[..., :n, n:2 * n] = eye
-    A[..., n:2 * n, :] = (phi.T @ VT[..., nv:, :]) / M
+    A[..., n:2 * n, :] = (np.swapaxes(phi, -1, -2) @ VT[..., nv:, :]) / M
     A[..., n:2 * n, :n] -= eye * (K / M)
     A[..., n:2 * n, n:2 * n] -= eye * (C / M)
     A[..., 2 * n:, :] = VT[..., :nv, :]

@@ -45,14 +45,12 @@ import xarray as xr
 from . import _validation as check
 from .bridges import SimplySupportedBeam
 from .profiles import Profile
+from .remedies import AASHTO_IM
 from .simulate import batch_crossings
 from .units import ft, inch, slinch
 from .vehicles import SprungMass
 
 __all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "Scenario", "monte_carlo", "summarize", "sweep"]
-
-#: AASHTO LRFD dynamic load allowance for most components (Table 3.6.2.1-1): IM = 33 %.
-AASHTO_IM = 0.33
 
 #: Cells per vectorised batch by default: per crossing, batches of 512 ran 1.3x faster
 #: than batches of 4096 (whose working set outgrows the CPU's caches) and 1.08x

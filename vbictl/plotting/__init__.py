@@ -6,6 +6,7 @@ One private module per topic; everything public is re-exported here.
 from ._crossing import crossing_plot
 from ._events import decoupled_plot, sequence_plot
 from ._profiles import grind_plot, spectrum_plot, straightedge_plot
+from ._remedies import bridge_grind_plot
 from ._assess import assessment_figures, write_assessment_report
 from ._frequency import (
     daf_vs_speed_plot,
@@ -22,5 +23,6 @@ __all__ += [
     "spatial_bode_plot",
 ]
 __all__ += ["grind_plot", "spectrum_plot", "straightedge_plot"]
+__all__ += ["bridge_grind_plot"]
 __all__ += ["assessment_figures", "write_assessment_report"]
 __all__ += ["decoupled_plot", "sequence_plot"]
