@@ -8,8 +8,6 @@ module well under a minute.
 from __future__ import annotations
 
 import json
-import shutil
-import subprocess
 import warnings
 from pathlib import Path
 
@@ -24,7 +22,8 @@ from vbictl.units import ft, inch, mile, mph, slinch
 
 CHROMIUM = Path("/usr/bin/chromium")
 REPORT_FILES = ["report.html", "summary.json", "crossings.csv", "remedy_crossings.csv",
-                "remedies.csv", "profile.png", "psd.png", "daf_speed.png", "remedies.png"]
+                "remedies.csv", "profile.png", "psd.png", "daf_speed.png", "remedies.png",
+                "ground.png"]
 SPEEDS = np.array([45.0, 55.0]) * mph
 
 
@@ -103,9 +102,49 @@ def _check_files(out: Path) -> dict:
     for name in REPORT_FILES:
         assert (out / name).is_file() and (out / name).stat().st_size > 0, name
     html = (out / "report.html").read_text()
-    assert html.count("data:image/png;base64,") == 4
+    assert html.count("data:image/png;base64,") == 5
     assert "src=\"http" not in html and "<script" not in html  # self-contained, no JS
+    assert html.count('id="remedy-table"') == 1  # the remedy table once
+    # US in, US out: every CSV column names its unit
+    header = (out / "crossings.csv").read_text().splitlines()[0].split(",")
+    assert "speed [mph]" in header and "max_displacement [in]" in header
+    assert "max_contact_force [lbf]" in header and "daf [-]" in header
+    header = (out / "remedies.csv").read_text().splitlines()[0].split(",")
+    assert "volume [ft^3/ft]" in header and "max_depth [in]" in header
+    assert "iri [in/mi]" in header
     return json.loads((out / "summary.json").read_text())
+
+
+def _check_remedies(summary, track, target=1.33):
+    """The remedies an owner can trust: machine-cut grinds, ranked, the recommendation."""
+    table = [r for r in summary["remedies"] if r["track"] == track["name"]]
+    kinds = [r["kind"] for r in table]
+    assert kinds[0] == "none" and "bridge" in kinds and "bridge+spec" in kinds
+    assert kinds.count("grind") == 2 and kinds[-1] == "bandstop"
+    ranked = [r for r in table if r["rank"] is not None and r["rank"] > 0]
+    assert [r["rank"] for r in ranked] == list(range(1, len(ranked) + 1))
+    keys = [(not r["meets_target"], not r["meets_specs"], r["volume"]) for r in ranked]
+    assert keys == sorted(keys)
+    band = table[-1]
+    assert band["rank"] is None and not band["recommendable"]
+    crossings = [r for r in summary["remedy_crossings"] if r["track"] == track["name"]]
+    for r in table:
+        if r["kind"] in ("bridge", "bridge+spec") and "best achievable" not in r["remedy"]:
+            # re-simulated on the ground stretch by assess's own batch: under the target
+            # (HiGHS's feasibility 1e-7; the batch's grid differs from the LP's by rounding
+            # of the steps: 1e-6) and no wheel lift-off
+            rows = [c for c in crossings if c["remedy"] == r["remedy"]]
+            assert max(c["daf"] for c in rows) <= target * (1 + 1e-6)
+            assert not any(c["lift_off"] for c in rows)
+            assert r["meets_target"]
+    spec_grind = next(r for r in table if r["kind"] == "bridge+spec")
+    if "best achievable" not in spec_grind["remedy"]:
+        assert spec_grind["meets_specs"]
+        assert ranked[0]["remedy"] == spec_grind["remedy"]  # the recommendation
+        assert any(spec_grind["remedy"] in line and "recommended" in line
+                   for line in summary["conclusion"])
+    # one warning line for every lift-off
+    assert sum("lift-off" in m for m in summary["warnings"]) <= 1
 
 
 def test_example_end_to_end(tmp_path, capsys):
@@ -121,10 +160,11 @@ def test_example_end_to_end(tmp_path, capsys):
     _check_roughness(track, road, 100 * ft, 140 * ft)
     bridge, truck = examples.notes_bridge_140ft(), examples.notes_test_truck()
     _check_crossings(summary, bridge, truck, road, 100 * ft)
-    # remedies: the optimal grinding and the band-stop of the stretch the vehicle drives
+    # remedies: the machine-cuttable grinding and the band-stop of the stretch driven
     stretch = road.slice(0.0, 240 * ft)
     g = vb.grind(stretch, 10 * ft, inch / 8, method="optimal")
     rem = {r["name"]: r for r in track["remedies"]}
+    assert rem["grind 1/8 in / 10 ft"]["passes"] == vb.DEFAULT_MACHINE.passes(g.max_depth)
     assert _rel(rem["grind 1/8 in / 10 ft"]["volume"], g.volume, rtol=1e-9)
     assert _rel(rem["grind 1/8 in / 10 ft"]["max_depth"], g.max_depth, rtol=1e-9)
     f1 = float(bridge.frequencies[0])  # 3 Hz to 1e-8
@@ -142,6 +182,11 @@ def test_example_end_to_end(tmp_path, capsys):
     # every lift-off is in the warnings, never hidden
     lifted = [r for r in summary["crossings"] + summary["remedy_crossings"] if r["lift_off"]]
     assert bool(lifted) == any("lift-off" in m for m in summary["warnings"])
+    _check_remedies(summary, track)
+    # the bridge-aware grind is grind_for_bridge on the stretch
+    b = vb.grind_for_bridge(stretch, bridge, {"test-truck": truck}, SPEEDS,
+                            bridge_start=100 * ft)
+    assert _rel(rem["bridge-aware grind"]["volume"], b.volume, rtol=1e-6)
 
 
 def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
@@ -172,6 +217,7 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
         part["worst"] = max(part["crossings"], key=lambda r: r["daf"])
         part["exceeds_aashto"] = part["worst"]["daf"] - 1 > 0.33
         _check_crossings(part, bridge, vehicle, road, 0.0, until=road.end)
+    _check_remedies(summary, track)
 
 
 @pytest.mark.parametrize("argv, words", [
@@ -187,6 +233,9 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
     (["no-such-file.csv", "--span", "140ft", "--frequency", "3Hz", "--mass", "1e5"],
      "no-such-file"),
     (["--example", "--track", "left"], "ERD"),
+    (["--example", "--target", "0.9"], "--target"),
+    (["--example", "--target", "fast"], "--target"),
+    (["--example", "--wheelbase=-3ft"], "wheelbase"),
 ])
 def test_bad_input_exits_2_with_one_line(argv, words, tmp_path, capsys):
     rc, _, err = _run(["assess", *argv, "--out", str(tmp_path)], capsys)
@@ -272,29 +321,38 @@ def test_vehicle_start_inside_a_longer_profile():
 
 
 @pytest.mark.skipif(not CHROMIUM.exists(), reason="headless Chromium (/usr/bin/chromium) is "
-                    "not installed; apt-get install chromium to run the report screenshot test")
-def test_report_opens_in_headless_chromium(tmp_path, capsys):
-    import matplotlib.image as mpimg
-
+                    "not installed; apt-get install chromium (.ci/run does) to run the report test")
+def test_report_renders_in_headless_chromium(tmp_path, capsys):
+    # The rendered page, as a reader's browser shows it: every embedded figure decoded,
+    # the remedy table and the ground-surface figure there, no console error.
+    sync_api = pytest.importorskip("playwright.sync_api",
+                                   reason="playwright is not installed (pip install -e '.[test]')")
     out = tmp_path / "report"
     rc, _, _ = _run(["assess", "--example", "--vehicle", "test-truck", "--speeds", "50mph",
-                     "--out", str(out)], capsys)
+                     "--no-bridge-grinding", "--out", str(out)], capsys)
     assert rc == 0
-    shot = tmp_path / "shot.png"
-    proc = subprocess.run(
-        [str(CHROMIUM), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-         f"--user-data-dir={tmp_path / 'chromium-profile'}", "--window-size=1000,3000",
-         f"--screenshot={shot}", (out / "report.html").as_uri()],
-        capture_output=True, text=True, timeout=120, check=False)
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    # page errors (a broken image, a script error) are logged as console messages
-    assert "CONSOLE" not in proc.stderr and "Uncaught" not in proc.stderr
-    image = mpimg.imread(shot)
-    assert image.shape[:2] == (3000, 1000)
-    rgb = image[..., :3]
-    # the embedded figures were decoded and drawn: plenty of non-white pixels and the
-    # figures' blue lines (matplotlib C0, #1f77b4), which no text or table uses
-    assert np.mean(rgb.min(axis=2) < 0.9) > 0.03
-    blue = (np.abs(rgb - np.array([0x1F, 0x77, 0xB4]) / 255).max(axis=2) < 0.08)
-    assert blue.sum() > 500
-    shutil.rmtree(tmp_path / "chromium-profile", ignore_errors=True)
+    messages = []
+    with sync_api.sync_playwright() as pw:
+        browser = pw.chromium.launch(
+            executable_path=str(CHROMIUM),
+            args=["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                  "--disable-component-update", "--disable-sync", "--no-first-run"])
+        try:
+            page = browser.new_page(viewport={"width": 1000, "height": 1200})
+            page.on("console", lambda m: messages.append(f"{m.type}: {m.text}"))
+            page.on("pageerror", lambda e: messages.append(f"pageerror: {e}"))
+            page.goto((out / "report.html").as_uri(), wait_until="load")
+            images = page.evaluate("Array.from(document.images).map(i => "
+                                   "[i.alt, i.complete, i.naturalWidth, i.naturalHeight])")
+            rows = page.locator("#remedy-table tr").all_inner_texts()
+            ground = page.locator("#ground-figure").bounding_box()
+            page.screenshot(path=str(tmp_path / "report.png"), full_page=True)
+        finally:
+            browser.close()
+    assert not [m for m in messages if m.split(":")[0] in ("error", "warning", "pageerror")]
+    assert len(images) == 5 and all(ok and w > 100 and h > 100 for _, ok, w, h in images)
+    assert {alt for alt, *_ in images} >= {"remedies compared", "ground surfaces, example"}
+    # the header, the profile as measured, two grinds and the band-stop diagnostic
+    assert len(rows) == 5 and "grind 1/8 in / 10 ft" in rows[2] + rows[3]
+    assert "band-stop" in rows[-1]
+    assert ground is not None and ground["height"] > 300

@@ -17,9 +17,15 @@ wheel track:
   the notes' "characterization parameter 1" (``n = f_1 / 50 mph``);
 * DAF and IM of every vehicle at every speed, the worst case, and whether IM
   exceeds AASHTO LRFD's 33 % dynamic load allowance (Table 3.6.2.1-1);
-* remedies: optimal (least-material) grinding to meet each straightedge
-  specification and a band-stop of the critical wavelengths, each with the worst
-  DAF it leaves and the material it removes.
+* remedies, each a grind a machine can cut (:class:`~vbictl.GrindingMachine`) and
+  no rougher than the road: the least material that meets each straightedge
+  specification, the least material that brings every vehicle's DAF under the
+  target (:func:`~vbictl.grind_for_bridge`), and that grind also meeting every
+  specification; each crossed again by every vehicle at every speed and ranked by
+  what the owner asks -- does the worst DAF go under the target, does the surface
+  meet the specifications, how much material, how deep. A band-stop of the
+  critical wavelengths is reported beside them as a diagnostic of which
+  wavelengths matter (it both cuts and fills, so it is not a remedy).
 
 Everything the ``vbictl assess`` command prints or writes is a number held by
 the returned :class:`Assessment`; the command and the report only present it.
@@ -59,6 +65,8 @@ from .profiles import (
     iri,
     profile_psd,
 )
+from .profiles.grinding import DEFAULT_MACHINE, GrindingInfeasible, GrindingMachine
+from .remedies import AASHTO_IM, grind_for_bridge, named_vehicles
 from .simulate import LiftOffWarning, batch_crossings, static_reference
 from .units import ft, inch, mile, mph, parse_quantity, slinch
 from .units import g as _g
@@ -76,9 +84,6 @@ __all__ = [
     "read_vehicles_csv",
 ]
 
-#: AASHTO LRFD dynamic load allowance for all components but deck joints and fatigue
-#: (Table 3.6.2.1-1): 33 %.
-AASHTO_IM = 0.33
 #: The common straightedge specifications: (length, tolerance) in m.
 DEFAULT_STRAIGHTEDGES = ((10 * ft, inch / 8), (16 * ft, inch / 4))
 #: The notes' characterization speed: the PSD is read at ``n = f_1 / (50 mph)``.
@@ -248,24 +253,32 @@ class Remedy:
     Attributes
     ----------
     name : str
-        E.g. ``"grind 1/8 in / 10 ft"`` or ``"band-stop 4.5-10.4 m"``.
+        E.g. ``"grind 1/8 in / 10 ft"``, ``"bridge-aware grind"`` or
+        ``"band-stop 12.2-42.8 ft (diagnostic)"``.
     kind : str
-        ``"grind"`` or ``"bandstop"``.
+        ``"grind"`` (least material that meets a straightedge specification),
+        ``"bridge"`` (least material that keeps every DAF under the target,
+        :func:`~vbictl.grind_for_bridge`), ``"bridge+spec"`` (that and every
+        specification) or ``"bandstop"`` (the diagnostic).
     profile : Profile
         The treated stretch.
     volume : float
-        Material removed per unit width (m^3/m = m^2). For a band-stop, which
-        both lowers and raises the surface, the volume a grinder must remove to
-        reach the filtered shape: the filtered surface lowered by its largest
-        rise above the original, so nothing is added (``grind_only_volume``).
+        Material removed per unit width (m^3/m = m^2). For the band-stop, which
+        both lowers and raises the surface, what a grinder would have to remove to
+        reach the filtered shape (the filtered surface lowered by its largest rise).
     max_depth : float
         Deepest cut (m).
     details : dict
-        Kind-specific numbers (cut/fill for the band-stop, ground length...).
+        Kind-specific numbers (ground length, machine passes, the LP's size, the
+        band-stop's cut and fill...).
     iri : float
         IRI of the treated stretch (m/km).
     straightedge_passed : dict
         ``"L/tol"`` label -> whether the treated stretch meets each specification.
+    recommendable : bool
+        Whether it is a surface a grinding machine can cut (False for the band-stop).
+    passes : int or None
+        Machine passes the deepest cut needs.
     """
 
     name: str
@@ -276,6 +289,8 @@ class Remedy:
     details: dict
     iri: float
     straightedge_passed: dict
+    recommendable: bool = True
+    passes: int | None = None
 
 
 @dataclass
@@ -408,28 +423,83 @@ class Assessment:
         """Whether the worst IM exceeds AASHTO's 33 %."""
         return bool(self.worst["im"] > AASHTO_IM)
 
-    def remedy_table(self):
-        """One row per track x remedy: worst DAF (over vehicles and speeds) and material.
+    @property
+    def target(self) -> float:
+        """The DAF the remedies aim under (default 1 + AASHTO's 33 %)."""
+        return float(self.settings.get("target", 1.0 + AASHTO_IM))
 
-        The first row of each track is the profile as measured (no material).
+    def remedy_table(self):
+        """One row per track x remedy, ranked: what the owner asks of each.
+
+        Columns: ``track``, ``rank`` (1 = recommended; the profile as measured has
+        rank 0, the band-stop diagnostic none), ``remedy``, ``kind``, ``worst_daf``
+        and ``worst_im`` (over vehicles and speeds, re-simulated on the treated
+        stretch), ``meets_target``, ``meets_specs`` (every straightedge
+        specification), ``meets <spec>`` per specification, ``volume`` (m^3/m),
+        ``max_depth`` (m), ``passes``, ``iri`` (m/km) and ``recommendable``.
+        Within a track, recommendable remedies are ranked by: the worst DAF under
+        the target first, then every specification met, then the least
+        material, then the shallowest cut.
         """
         import pandas as pd
 
         rows = []
+        tol = 1e-6  # the re-simulated DAF is the LP's to rounding; HiGHS works to 1e-7
         for t in self.tracks:
             base = self.crossings[self.crossings["track"] == t.name]
-            rows.append({"track": t.name, "remedy": "as measured", "worst_daf": base["daf"].max(),
-                         "worst_im": base["daf"].max() - 1.0, "volume": 0.0, "max_depth": 0.0,
-                         "iri": float(iri(t.stretch).value),
-                         **{f"meets {k}": v for k, v in _passes(t.stretch, self).items()}})
+            passed = _passes(t.stretch, self)
+            rows.append({"track": t.name, "rank": 0, "remedy": "as measured", "kind": "none",
+                         "worst_daf": base["daf"].max(), "worst_im": base["daf"].max() - 1.0,
+                         "meets_target": bool(base["daf"].max() <= self.target * (1 + tol)),
+                         "meets_specs": all(passed.values()),
+                         **{f"meets {k}": v for k, v in passed.items()},
+                         "volume": 0.0, "max_depth": 0.0, "passes": 0,
+                         "iri": float(iri(t.stretch).value), "recommendable": False})
+            ranked = []
             for r in t.remedies:
                 sub = self.remedy_crossings[(self.remedy_crossings["track"] == t.name)
                                             & (self.remedy_crossings["remedy"] == r.name)]
-                rows.append({"track": t.name, "remedy": r.name, "worst_daf": sub["daf"].max(),
-                             "worst_im": sub["daf"].max() - 1.0, "volume": r.volume,
-                             "max_depth": r.max_depth, "iri": r.iri,
-                             **{f"meets {k}": v for k, v in r.straightedge_passed.items()}})
-        return pd.DataFrame(rows)
+                worst = sub["daf"].max()
+                ranked.append({"track": t.name, "rank": None, "remedy": r.name, "kind": r.kind,
+                               "worst_daf": worst, "worst_im": worst - 1.0,
+                               "meets_target": bool(worst <= self.target * (1 + tol)),
+                               "meets_specs": all(r.straightedge_passed.values()),
+                               **{f"meets {k}": v for k, v in r.straightedge_passed.items()},
+                               "volume": r.volume, "max_depth": r.max_depth,
+                               "passes": r.passes, "iri": r.iri,
+                               "recommendable": r.recommendable})
+            order = sorted((row for row in ranked if row["recommendable"]),
+                           key=lambda row: (not row["meets_target"], not row["meets_specs"],
+                                            row["volume"], row["max_depth"]))
+            for k, row in enumerate(order, 1):
+                row["rank"] = k
+            rows += order + [row for row in ranked if not row["recommendable"]]
+        table = pd.DataFrame(rows)
+        table["rank"] = table["rank"].astype("Int64")
+        table["passes"] = table["passes"].astype("Int64")
+        return table
+
+    def recommendation(self, track=None) -> dict:
+        """The recommended remedy of a track (default the first): a remedy-table row as a
+        dict with ``"verdict"``: ``"none needed"`` (the profile as measured meets the
+        target), ``"meets target"`` or ``"closest"`` (no remedy meets it)."""
+        table = self.remedy_table()
+        name = self.tracks[0].name if track is None else track
+        sub = table[table["track"] == name]
+        if sub.empty:
+            raise ValueError(f"track {track!r} is none of {[t.name for t in self.tracks]}")
+        measured = sub.iloc[0]
+        candidates = sub[sub["rank"].notna() & (sub["rank"] > 0)]
+        if measured["meets_target"] or candidates.empty:
+            row = measured.to_dict()
+            row["verdict"] = "none needed" if measured["meets_target"] else "no remedy"
+            return {k: _plain(v) for k, v in row.items()}
+        best = candidates.sort_values("rank").iloc[0].to_dict()
+        best["verdict"] = "meets target" if best["meets_target"] else "closest"
+        if not best["meets_target"]:  # closest: the lowest worst DAF, whatever the material
+            best = candidates.loc[candidates["worst_daf"].idxmin()].to_dict()
+            best["verdict"] = "closest"
+        return {k: _plain(v) for k, v in best.items()}
 
     def conclusion(self) -> list[str]:
         """A short plain-language conclusion, one sentence per item."""
@@ -450,31 +520,63 @@ class Assessment:
                      else "; it meets every straightedge specification checked") + "."
             lines.append(text)
         table = self.remedy_table()
-        for track, sub in table.groupby("track", sort=False):
-            base = sub.iloc[0]["worst_daf"]
-            rem = sub.iloc[1:]
-            if rem.empty:
+        for t in self.tracks:
+            if not t.remedies:
                 continue
-            best = rem.loc[rem["worst_daf"].idxmin()]
-            how = ""
-            if best["remedy"].startswith("band-stop"):
-                how = " as grinding alone, the filtered shape lowered to lie below the road,"
+            lines += self._recommendation_lines(t, table[table["track"] == t.name])
+        n_lift = int(self.crossings["lift_off"].sum())
+        if n_lift:
             lines.append(
-                f"{track}: of the remedies, {best['remedy']} lowers the worst DAF most, from "
-                f"{base:.2f} to {best['worst_daf']:.2f}, removing{how} "
-                f"{best['volume'] / ft**2:.3g} ft^3 per ft of lane width (deepest cut "
-                f"{best['max_depth'] / inch:.2f} in).")
-        lifted = self.crossings[self.crossings["lift_off"]]
-        if len(lifted):
-            lines.append(
-                f"Wheel lift-off in {len(lifted)} of {len(self.crossings)} crossings: the "
-                "linear model keeps the wheel on the road, so those DAFs are not physical "
-                "(the road is rough enough to bounce the vehicle off it).")
+                f"Wheel lift-off in {n_lift} of {len(self.crossings)} crossings of the profile as "
+                "measured: the linear model keeps the wheel on the road, so those DAFs are not "
+                "physical (the road is rough enough to bounce the vehicle off it).")
         lines.append(
             "As the study notes recommend, the amplification comes from simulating the measured "
             "profile with a vehicle-bridge model: profiles of equal IRI or equal spectral power "
             "can amplify very differently, because where the features lie matters.")
         return lines
+
+    def _recommendation_lines(self, t, sub) -> list[str]:
+        rec = self.recommendation(t.name)
+        base = sub.iloc[0]["worst_daf"]
+        out = []
+
+        def material(row):
+            passes = "" if row["passes"] is None else f", {row['passes']} pass(es)"
+            return (f"removing {row['volume'] / ft**2:.3g} ft^3 per ft of lane width (deepest "
+                    f"cut {row['max_depth'] / inch:.2f} in{passes})")
+
+        def specs(row):
+            missed = [k[len("meets "):] for k in sub.columns
+                      if k.startswith("meets ") and not row.get(k, True)]
+            return ("and meets every straightedge specification" if not missed else
+                    "but does not meet the " + " and ".join(missed) + " specification")
+
+        if rec["verdict"] == "none needed":
+            out.append(f"{t.name}: no grinding is needed for the bridge: the worst DAF "
+                       f"{base:.2f} is within the target {self.target:.2f}.")
+        elif rec["verdict"] == "meets target":
+            out.append(f"{t.name}: recommended remedy: {rec['remedy']}; it lowers the worst DAF "
+                       f"from {base:.2f} to {rec['worst_daf']:.2f} (target {self.target:.2f}) "
+                       f"{specs(rec)}, {material(rec)}.")
+            cheaper = sub[sub["recommendable"] & sub["meets_target"]
+                          & (sub["volume"] < rec["volume"] * (1 - 1e-9))]
+            if not cheaper.empty:
+                c = cheaper.sort_values("volume").iloc[0]
+                out.append(f"{t.name}: {c['remedy']} meets the target with less material "
+                           f"({c['volume'] / ft**2:.3g} ft^3 per ft) but leaves the surface out "
+                           "of specification.")
+        else:
+            out.append(f"{t.name}: no remedy brings the worst DAF under the target "
+                       f"{self.target:.2f}; the closest is {rec['remedy']}, which lowers it "
+                       f"from {base:.2f} to {rec['worst_daf']:.2f}, {material(rec)}.")
+        band = sub[sub["kind"] == "bandstop"]
+        if not band.empty:
+            b = band.iloc[0]
+            out.append(f"{t.name}: removing only the bridge-critical wavelengths ({b['remedy']}) "
+                       f"would leave a worst DAF of {b['worst_daf']:.2f}: those wavelengths are "
+                       "what amplify the bridge (a filter that also fills, so not a grind).")
+        return out
 
     # -- export --------------------------------------------------------------------
     def to_dict(self) -> dict:
@@ -548,13 +650,19 @@ class Assessment:
                        f"{100 * r['im']:>7.1f}{r['max_displacement'] / inch:>13.4f}"
                        f"{r['max_contact_force'] / lbf:>15.0f}"
                        f"{'yes' if r['lift_off'] else 'no':>10}")
-        table = self.remedy_table()
-        out += ["", (f"{'remedy':<34}{'worst DAF':>10}{'ft^3/ft':>9}{'max cut in':>11}"
-                    f"{'IRI in/mi':>10}")]
-        for _, r in table.iterrows():
-            label = r["remedy"] if len(self.tracks) == 1 else f"{r['track']}: {r['remedy']}"
-            out.append(f"{label:<34}{r['worst_daf']:>10.3f}{r['volume'] / ft**2:>9.3g}"
-                       f"{r['max_depth'] / inch:>11.3f}{r['iri'] * 63.36:>10.0f}")
+        if any(t.remedies for t in self.tracks):
+            table = self.remedy_table()
+            out += ["", (f"{'rank':<5}{'remedy':<40}{'worst DAF':>10}{'specs':>6}{'ft^3/ft':>9}"
+                         f"{'max cut in':>11}{'passes':>7}{'IRI in/mi':>10}")]
+            for _, r in table.iterrows():
+                label = r["remedy"] if len(self.tracks) == 1 else f"{r['track']}: {r['remedy']}"
+                rank = "-" if _isna(r["rank"]) else str(int(r["rank"]))
+                passes = "" if _isna(r["passes"]) else str(int(r["passes"]))
+                out.append(f"{rank:<5}{label:<40}{r['worst_daf']:>10.3f}"
+                           f"{'yes' if r['meets_specs'] else 'no':>6}{r['volume'] / ft**2:>9.3g}"
+                           f"{r['max_depth'] / inch:>11.3f}{passes:>7}{r['iri'] * 63.36:>10.0f}")
+            out.append(f"(rank: DAF under {self.target:.2f} first, then every specification met, "
+                       "then the least material; - = a diagnostic, not a remedy)")
         out += [""] + [f"warning: {w}" for w in self.warnings]
         out += [f"- {line}" for line in self.conclusion()]
         return "\n".join(out).replace("\n\n\n", "\n\n")
@@ -564,6 +672,13 @@ class Assessment:
         from .plotting import write_assessment_report
 
         return write_assessment_report(self, out, **kwargs)
+
+
+def _isna(value) -> bool:
+    """Whether a table cell is missing (pandas' NA, NaN or None)."""
+    import pandas as pd
+
+    return bool(pd.isna(value))
 
 
 def _span_text(b: Bridge) -> str:
@@ -647,7 +762,8 @@ def _track_dict(t: TrackAssessment) -> dict:
         "psd_segment_length": t.spectrum.metadata["segment_length"],
         "critical": t.critical,
         "remedies": [{"name": r.name, "kind": r.kind, "volume": r.volume,
-                      "max_depth": r.max_depth, "iri_m_per_km": r.iri,
+                      "max_depth": r.max_depth, "passes": r.passes,
+                      "recommendable": r.recommendable, "iri_m_per_km": r.iri,
                       "straightedge_passed": r.straightedge_passed, **r.details}
                      for r in t.remedies],
     }
@@ -662,25 +778,6 @@ def _as_tracks(profiles) -> list[Profile]:
         return list(profiles)
     raise TypeError("profile must be a vbictl Profile or a non-empty list of them (tracks); "
                     f"got {type(profiles).__name__}")
-
-
-def _as_vehicles(vehicles) -> dict[str, Vehicle]:
-    if isinstance(vehicles, Vehicle):
-        vehicles = [vehicles]
-    if isinstance(vehicles, dict):
-        items = list(vehicles.items())
-    elif isinstance(vehicles, (list, tuple)):
-        items = [(f"vehicle {i + 1}", v) for i, v in enumerate(vehicles)]
-    else:
-        raise TypeError("vehicles must be a Vehicle, a list of them or a dict name -> Vehicle; "
-                        f"got {type(vehicles).__name__}")
-    if not items:
-        raise ValueError("vehicles: give at least one vehicle")
-    for name, v in items:
-        if not isinstance(v, Vehicle):
-            raise TypeError(f"vehicles[{name!r}] must be a vbictl Vehicle, got "
-                            f"{type(v).__name__}")
-    return dict(items)
 
 
 def _crossing_end(track: Profile, bridge: Bridge, vehicle_offsets, bridge_start: float,
@@ -745,20 +842,52 @@ def _critical(p_spectrum, bridge: Bridge, speeds: np.ndarray, margin: float) -> 
             "stopband": [n_lo * (1 - margin), n_hi * (1 + margin)], "stopband_margin": margin}
 
 
-def _remedies(stretch: Profile, straightedges, critical: dict, speeds, a_settings) -> list[Remedy]:
+def _remedies(stretch: Profile, straightedges, critical: dict, *, bridge, fleet, speeds,
+              bridge_start, until, static, window, dt, machine, target, bridge_grinding,
+              notes) -> list[Remedy]:
+    """The remedies of one track's crossing stretch (module docstring)."""
     out = []
 
     def passes(prof):
         return {_spec_label(L, tol): bool(check_straightedge(prof, L, tol).passed)
                 for L, tol in straightedges}
 
+    def remedy(name, kind, ground, volume, max_depth, details, recommendable=True):
+        return Remedy(name=name, kind=kind, profile=ground, volume=volume, max_depth=max_depth,
+                      details=details, iri=float(iri(ground).value),
+                      straightedge_passed=passes(ground), recommendable=recommendable,
+                      passes=machine.passes(max_depth) if recommendable else None)
+
     for L, tol in straightedges:
-        g = grind(stretch, L, tol, method="optimal")
-        out.append(Remedy(name=f"grind {_spec_label(L, tol)}", kind="grind", profile=g.profile,
-                          volume=g.volume, max_depth=g.max_depth,
-                          details={"ground_length": g.ground_length, "method": "optimal",
-                                   "length": L, "tolerance": tol},
-                          iri=float(iri(g.profile).value), straightedge_passed=passes(g.profile)))
+        try:
+            g = grind(stretch, L, tol, method="optimal", machine=machine)
+        except GrindingInfeasible as exc:
+            notes.append(f"{stretch.name}: grinding to {_spec_label(L, tol)}: {exc}")
+            continue
+        out.append(remedy(f"grind {_spec_label(L, tol)}", "grind", g.profile, g.volume,
+                          g.max_depth, {"ground_length": g.ground_length,
+                                        "method": "optimal (machine-cuttable)", "length": L,
+                                        "tolerance": tol}))
+    if bridge_grinding:
+        for spec in [None] + ([list(straightedges)] if straightedges else []):
+            label = "bridge-aware grind" + ("" if spec is None else " + specs")
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", LiftOffWarning)
+                    b = grind_for_bridge(stretch, bridge, fleet, speeds, bridge_start=bridge_start,
+                                         target=target, static=static, window=window,
+                                         machine=machine, spec=spec, until=until, dt=dt)
+            except GrindingInfeasible as exc:
+                notes.append(f"{stretch.name}: {label}: {exc}")
+                continue
+            if not b.feasible:
+                label += f" (best achievable DAF {b.best_achievable:.3f})"
+            out.append(remedy(label, "bridge" if spec is None else "bridge+spec", b.profile,
+                              b.volume, b.max_depth,
+                              {"ground_length": b.ground_length, "target": b.target,
+                               "feasible": b.feasible, "best_achievable": b.best_achievable,
+                               "lp": dict(b.lp), "lp_difference": b.lp_difference,
+                               "specs": [_spec_label(*s_) for s_ in spec or []]}))
     lo, hi = critical["stopband"]
     centre = 0.5 * (lo + hi)
     rel = (hi - lo) / (hi + lo)
@@ -768,16 +897,30 @@ def _remedies(stretch: Profile, straightedges, critical: dict, speeds, a_setting
     w[[0, -1]] *= 0.5
     rise = float(max(0.0, -diff.min()))
     depth = diff + rise
-    out.append(Remedy(
-        name=f"band-stop {1 / hi / ft:.1f}-{1 / lo / ft:.1f} ft", kind="bandstop", profile=f,
-        volume=float(w @ depth), max_depth=float(depth.max()),
-        details={"band": [lo, hi], "wavelengths": [1 / hi, 1 / lo],
-                 "cut_volume": float(w @ np.maximum(diff, 0.0)),
-                 "fill_volume": float(w @ np.maximum(-diff, 0.0)),
-                 "grind_only_offset": rise,
-                 "edge_length": f.metadata["filter"]["edge_length"]},
-        iri=float(iri(f).value), straightedge_passed=passes(f)))
+    out.append(remedy(
+        f"band-stop {1 / hi / ft:.1f}-{1 / lo / ft:.1f} ft (diagnostic)", "bandstop", f,
+        float(w @ depth), float(depth.max()),
+        {"band": [lo, hi], "wavelengths": [1 / hi, 1 / lo],
+         "cut_volume": float(w @ np.maximum(diff, 0.0)),
+         "fill_volume": float(w @ np.maximum(-diff, 0.0)),
+         "grind_only_offset": rise, "edge_length": f.metadata["filter"]["edge_length"]},
+        recommendable=False))
     return out
+
+
+def _lift_off_line(lifted, total) -> str:
+    """One line for every lift-off: ``lifted`` holds (profile or remedy, vehicle, mph)."""
+    groups: dict = {}
+    for label, vehicle, speed in lifted:
+        groups.setdefault(label, {}).setdefault(vehicle, []).append(speed)
+    parts = []
+    for label, by_vehicle in groups.items():
+        parts.append(f"{label}: " + ", ".join(
+            f"{veh} at {', '.join(f'{s:.0f}' for s in speeds)} mph"
+            for veh, speeds in by_vehicle.items()))
+    return (f"wheel lift-off in {len(lifted)} of {total} crossings ({'; '.join(parts)}); the "
+            "linear model keeps the wheel on the road, so results after lift-off are not "
+            "physical")
 
 
 def _rows(batch, track, vehicle_name, speeds, statics, static, points, remedy=None):
@@ -815,6 +958,8 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
            static: str = "model", window=None, segment_length: float = 0.1 * mile,
            continuous_iri_base: float = 25 * ft, straightedges=DEFAULT_STRAIGHTEDGES,
            stopband_margin: float = STOPBAND_MARGIN, remedies: bool = True,
+           bridge_grinding: bool = True, target: float = 1.0 + AASHTO_IM,
+           machine: GrindingMachine | None = None,
            vehicle_start: float | None = None, dt: float | None = None,
            show_progress: bool | None = False) -> Assessment:
     """Assess a measured profile on and before a bridge (module docstring).
@@ -847,10 +992,18 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
         Straightedge specifications (m), rolling straightedge; default
         :data:`DEFAULT_STRAIGHTEDGES` (1/8 in / 10 ft and 1/4 in / 16 ft).
     stopband_margin : float
-        The band-stop remedy removes spatial frequencies from
+        The band-stop diagnostic removes spatial frequencies from
         ``f1 / v_max (1 - margin)`` to ``f1 / v_min (1 + margin)`` (notes: +-20 %).
     remedies : bool
-        Compute the remedies (grinding to each specification, band-stop).
+        Compute the remedies (module docstring).
+    bridge_grinding : bool
+        With the remedies, also the bridge-aware grinds (:func:`~vbictl.grind_for_bridge`,
+        alone and with every specification), the slowest part of an assessment.
+    target : float
+        The DAF the remedies aim under (> 1), default 1 + AASHTO's 33 %.
+    machine : GrindingMachine, optional
+        The grinder every remedy must be cut by; default
+        :data:`~vbictl.profiles.grinding.DEFAULT_MACHINE`.
     vehicle_start : float, optional
         Station (m, in the tracks' own numbering) where the vehicle starts, for a
         bridge inside a longer profile; the vehicle starts at the first sample at
@@ -882,7 +1035,7 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
     tracks = _as_tracks(profile)
     if not isinstance(bridge, Bridge):
         raise TypeError(f"bridge must be a vbictl Bridge, got {type(bridge).__name__}")
-    fleet = _as_vehicles(vehicles)
+    fleet = named_vehicles(vehicles)
     v = np.atleast_1d(check.finite_array("speeds", speeds)).astype(float).ravel()
     if v.size == 0 or np.any(v <= 0):
         raise ValueError(f"speeds must be > 0 m/s (at least one), got {v.tolist()}")
@@ -894,6 +1047,13 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
     stopband_margin = check.in_range("stopband_margin", stopband_margin, 0.0, 1.0)
     straightedges = [(check.positive("straightedge length", L),
                       check.positive("straightedge tolerance", t)) for L, t in straightedges]
+    target = check.positive("target", target)
+    if target <= 1.0:
+        raise ValueError(f"target must be a DAF > 1, got {target!r}")
+    if machine is None:
+        machine = DEFAULT_MACHINE
+    elif not isinstance(machine, GrindingMachine):
+        raise TypeError(f"machine must be a GrindingMachine, got {type(machine).__name__}")
     names = [p.name or f"track {i + 1}" for i, p in enumerate(tracks)]
     if len(set(names)) != len(names):
         names = [f"{n} ({i + 1})" for i, n in enumerate(names)]
@@ -904,9 +1064,13 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
                 "straightedges": [_spec_label(L, t) for L, t in straightedges],
                 "straightedges_si": straightedges, "straightedge_kind": "rolling",
                 "stopband_margin": stopband_margin, "remedies": bool(remedies), "dt": dt,
-                "grinding_method": "optimal"}
+                "bridge_grinding": bool(remedies and bridge_grinding), "target": target,
+                "grinding_method": "optimal (machine-cuttable, never rougher)",
+                "machine": {"wheelbase": machine.wheelbase,
+                            "depth_per_pass": machine.depth_per_pass,
+                            "max_depth": machine.max_depth}}
     points = np.asarray(bridge.output_points, dtype=float)
-    steps = len(tracks) * (len(fleet) + (len(straightedges) + 1 if remedies else 0) + 1)
+    steps = len(tracks) * (len(fleet) + (1 if remedies else 0) + 1)
     bar = tqdm(total=steps, desc="assess", disable=(not show_progress) if show_progress
                is not None else None, leave=False)
     results, rows, rem_rows, lifted = [], [], [], []
@@ -940,8 +1104,11 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
             rems = []
             if remedies:
                 bar.set_postfix_str(f"{name}: remedies")
-                rems = _remedies(stretch, straightedges, crit, v, settings)
-                bar.update(len(rems))
+                rems = _remedies(stretch, straightedges, crit, bridge=bridge, fleet=fleet,
+                                 speeds=v, bridge_start=bridge_start, until=until,
+                                 static=static, window=window, dt=dt, machine=machine,
+                                 target=target, bridge_grinding=bridge_grinding, notes=notes)
+                bar.update()
             profiles = [stretch] + [rm.profile for rm in rems]
             for vname, veh in fleet.items():
                 bar.set_postfix_str(f"{name}: {vname}")
@@ -963,10 +1130,7 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
                     got = _rows(part, name, vname, v, statics, static, points,
                                 remedy=None if k == 0 else label)
                     (rows if k == 0 else rem_rows).extend(got)
-                    bad = [rw["speed_mph"] for rw in got if rw["lift_off"]]
-                    if bad:
-                        lifted.append(f"{name}, {vname}, {label}: wheel lift-off at "
-                                      f"{', '.join(f'{s:.0f}' for s in bad)} mph")
+                    lifted += [(label, vname, rw["speed_mph"]) for rw in got if rw["lift_off"]]
                 bar.update()
             results.append(TrackAssessment(
                 name=name, profile=p, stretch=stretch, iri=r, sections=sections,
@@ -978,8 +1142,7 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
     import pandas as pd
 
     if lifted:
-        notes += [f"{m} (the linear model keeps the wheel on the road; results after lift-off "
-                  "are not physical)" for m in lifted]
+        notes.append(_lift_off_line(lifted, len(rows) + len(rem_rows)))
         warnings.warn("wheel lift-off in some crossings; see Assessment.warnings",
                       LiftOffWarning, stacklevel=2)
     rem_columns = ["remedy"] + list(pd.DataFrame(rows).columns)

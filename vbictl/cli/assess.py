@@ -17,7 +17,12 @@ from ..bridges import SimplySupportedBeam
 from ..profiles import iso8608_profile
 from ..simulate import LiftOffWarning
 from ..units import ft, inch, parse_quantity
-from ._common import add_profile_file_arguments, read_profile_file
+from ._common import (
+    add_machine_arguments,
+    add_profile_file_arguments,
+    machine_from_args,
+    read_profile_file,
+)
 
 #: The --example profile: seeded ISO 8608 class B (Gd(n0) = 64e-6 m^3, w = 2), 300 ft at 1 in.
 EXAMPLE = {"length": 300 * ft, "dx": 1 * inch, "road_class": "B", "seed": 2024}
@@ -41,8 +46,10 @@ def register(subparsers) -> None:
         "assess", help="dynamic amplification of a bridge from a measured profile, and remedies",
         description="Assess a road profile on and before a bridge: IRI, straightedge compliance, "
                     "ISO 8608 fit and PSD with the bridge-critical wavelengths, DAF and IM per "
-                    "vehicle and speed against AASHTO's 33 %, and remedies (grinding to each "
-                    "straightedge spec, band-stop of the critical wavelengths). The vehicle "
+                    "vehicle and speed against AASHTO's 33 %, and remedies ranked for the owner "
+                    "(the least machine-cuttable grinding to each straightedge spec, the least "
+                    "grinding that brings every DAF under --target, and a band-stop of the "
+                    "critical wavelengths as a diagnostic). The vehicle "
                     "starts at the profile's first station (or --start); the bridge starts "
                     "--approach after it. Prints a summary and writes a report folder "
                     "(report.html, summary.json, crossings.csv, figures). Quantities take "
@@ -96,8 +103,18 @@ def register(subparsers) -> None:
                    help="DAF over the whole crossing, or the notes' entry to 0.55 L")
     a.add_argument("--segment-length", default="0.1mi", help="IRI segment length (default 0.1mi)")
     a.add_argument("--ciri-base", default="25ft", help="continuous IRI base length (default 25ft)")
-    a.add_argument("--no-remedies", action="store_true", help="skip grinding and band-stop")
     a.add_argument("--dt", metavar="SECONDS", help="largest time step (default automatic)")
+    r = p.add_argument_group("remedies (grinding a machine can cut)")
+    r.add_argument("--no-remedies", action="store_true", help="skip the remedies")
+    r.add_argument("--no-bridge-grinding", action="store_true",
+                   help="skip the bridge-aware grinds (the least grinding that brings every "
+                        "DAF under --target), the slowest remedies")
+    r.add_argument("--target", default="1.33", metavar="DAF",
+                   help="the DAF the remedies aim under (default 1.33 = 1 + AASHTO's 33 %%)")
+    add_machine_arguments(r)
+    p.add_argument("--units", choices=("US", "SI"), default="US",
+                   help="units of the report, figures and CSV files (default US: ft, in, mph, "
+                        "lbf, in/mi)")
     p.add_argument("--out", default="vbictl-assess", metavar="DIR",
                    help="report folder (default %(default)s)")
     p.set_defaults(func=run)
@@ -220,6 +237,17 @@ def _vehicles(args) -> dict:
     return fleet
 
 
+def _target(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"--target must be a DAF (a number > 1, e.g. 1.33), got "
+                         f"{text!r}") from None
+    if not value > 1.0 or value == float("inf"):
+        raise ValueError(f"--target must be a DAF > 1 (e.g. 1.33), got {text!r}")
+    return value
+
+
 def run(args) -> int:
     profiles = _profiles(args)
     bridge = _bridge(args)
@@ -238,10 +266,13 @@ def run(args) -> int:
                                                       name="--segment-length", default_unit="m"),
                         continuous_iri_base=parse_quantity(args.ciri_base, name="--ciri-base",
                                                            default_unit="m"),
-                        remedies=not args.no_remedies, dt=_q(args.dt, "--dt", "s"),
+                        remedies=not args.no_remedies,
+                        bridge_grinding=not args.no_bridge_grinding,
+                        target=_target(args.target), machine=machine_from_args(args),
+                        dt=_q(args.dt, "--dt", "s"),
                         vehicle_start=_q(args.start, "--start", "m"),
                         show_progress=None)
     print(result.summary())
-    paths = result.write_report(Path(args.out))
+    paths = result.write_report(Path(args.out), units=args.units)
     print(f"\nreport: {paths['report.html']}")
     return 0
