@@ -148,21 +148,37 @@ def test_end_supports_and_damping():
     assert ContinuousBeam([L], EI, MBAR, damping_ratio=0.05).damping_ratio.tolist() == [0.05]
 
 
+def _rounding(beam):
+    """The relative rounding a solve and an eigen-solve of this FE model can carry: eps
+    times cond(K) (a linear solve) and times lambda_max / lambda_1 (the first eigenvalue of
+    K x = lambda M x, symmetric-definite), with a factor 10 of headroom. Computed from the
+    problem, not from one machine's BLAS: 1e-9 passed on one CPU and failed (3.3e-9) on
+    another."""
+    import scipy.linalg
+
+    eps = np.finfo(float).eps
+    lam = scipy.linalg.eigh(beam._K, beam._M, eigvals_only=True)
+    return 10 * eps * np.linalg.cond(beam._K), 10 * eps * lam.max() / lam.min()
+
+
 def test_from_midspan_stiffness():
     # One span reproduces the simply supported calibration (FE accuracy, 1e-6); two spans:
-    # the calibrated point stiffness and the first frequency are recovered (1e-9).
+    # the calibrated point stiffness and the first frequency are recovered to the rounding
+    # of the FE solve and eigen-solve (about 2e-9 and 1.4e-7 here).
     for cal in ("beam", "mode"):
         a = ContinuousBeam.from_midspan_stiffness([12.0], 9.94, 1e8, cal, 1.12)
         b = vb.SimplySupportedBeam.from_midspan_stiffness(12.0, 9.94, 1e8, cal, 1.12)
         assert a.EI[0] == pytest.approx(b.EI, rel=1e-6)
         assert a.mass_per_length[0] == pytest.approx(b.mass_per_length, rel=1e-6)
     two = ContinuousBeam.from_midspan_stiffness([30.0, 40.0], 3.0, 5e7, "beam", n_modes=2)
+    solve, eigen = _rounding(two)
     x = two.output_points[1]  # default: the longest span
-    assert 1 / two.influence(x, x, "beam") == pytest.approx(5e7, rel=1e-9)
-    assert two.frequencies[0] == pytest.approx(3.0, rel=1e-9)
+    assert 1 / two.influence(x, x, "beam") == pytest.approx(5e7, rel=solve)
+    assert two.frequencies[0] == pytest.approx(3.0, rel=eigen)
     mode = ContinuousBeam.from_midspan_stiffness([30.0, 40.0], 3.0, 5e7, "mode", span=0)
     x = mode.output_points[0]
-    assert mode.modal_stiffness[0] / mode.shape(x)[0] ** 2 == pytest.approx(5e7, rel=1e-9)
+    assert mode.modal_stiffness[0] / mode.shape(x)[0] ** 2 == pytest.approx(
+        5e7, rel=_rounding(mode)[1])
 
 
 @pytest.mark.parametrize("kwargs, exc, match", [
