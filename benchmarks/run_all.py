@@ -29,6 +29,9 @@ memory    peak resident memory of a 10^6-crossing summary-only run in chunks of 
           (a child process, so earlier rows do not count).
 dask      ``vbictl.sweep`` of 32,768 cells on a 2-worker dask ``LocalCluster`` against 1
           worker, and against the same sweep in process (the three alternated).
+remedies  machine-cuttable grinding (warm-started HiGHS against linprog restarts) and the
+          bridge-aware grind of the ``vbictl assess --example`` stretch, with its LP size
+          (``benchmarks/bench_remedies.py``).
 
 Run: ``python benchmarks/run_all.py`` (about 6 minutes on 2 shared cores, 4 of them the
 python-control crossing, plus ~3 minutes the first time, when numba compiles and caches
@@ -57,10 +60,11 @@ from vbictl.units import inch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from _reference import solve_crossing_models as beam_reference
+from bench_remedies import bench_remedies  # noqa: F401  (the "remedies" row)
 
 # (the tests' independent solver: DOP853 restarted at every breakpoint)
 
-ROWS = ("crossing", "batch", "scaling", "iri", "memory", "dask")
+ROWS = ("crossing", "batch", "scaling", "iri", "memory", "dask", "remedies")
 
 
 # --------------------------------------------------------------------------- helpers

@@ -136,6 +136,9 @@ LAYERS = [
     ("Studies and events", ("vbictl.studies", "vbictl.events"),
      "Parameter sweeps and Monte Carlo to ``xarray.Dataset``; the decoupled and multi-event "
      "methods (event sequences, platoons, random traffic)."),
+    ("Remedies", ("vbictl.remedies",),
+     "Bridge-aware grinding: the least machine-cuttable grinding that keeps every vehicle's "
+     "DAF under a target, as a linear program on the crossings' exact response."),
     ("Assessment", ("vbictl.assessment", "vbictl.assess"),
      "The main job, ``vbictl assess``, as a library call: a measured profile and a bridge "
      "in, roughness, spectra, DAF and IM per vehicle and speed, and remedies out."),
@@ -153,7 +156,8 @@ PROFILE_TOPICS = {
     "vbictl.profiles.spectral": "Spectra",
     "vbictl.profiles.iso8608": "ISO 8608 roads",
     "vbictl.profiles.filters": "Band filters",
-    "vbictl.profiles.straightedge": "Straightedge and grinding",
+    "vbictl.profiles.straightedge": "Straightedge checks",
+    "vbictl.profiles.grinding": "Grinding a machine can cut",
 }
 
 

@@ -33,12 +33,16 @@
 # how long the "longer" straightedge was; we take 16 ft, the other common spec length.
 # The 20 ft case keeps the 1/8 in tolerance.
 #
-# **Smoothing = grinding.** `vb.grind` only ever removes material (the ground surface is
-# never above the original) until the rolling-straightedge deviation (ASTM E1274 style:
-# end wheels $L_s$ apart, centre-wheel reading) is within the tolerance everywhere:
-# `method="optimal"` removes the *least* material (a sparse linear program, HiGHS),
-# `method="iterative"` is a ProVAL-like heuristic. Both are run and the material removed
-# is reported.
+# **Smoothing = grinding, as a machine can cut it.** `vb.grind` only ever removes material
+# (the ground surface is never above the original) until the rolling-straightedge deviation
+# (ASTM E1274 style: end wheels $L_s$ apart, centre-wheel reading) is within the tolerance
+# everywhere, and leaves a surface a diamond grinder can cut: `vb.DEFAULT_MACHINE` (12 ft
+# bogie wheelbase, 1/4 in per pass) cannot cut a notch or trench narrower than its head
+# paths, and the ground surface is kept no rougher than the road (largest slope and IRI
+# not higher). `method="optimal"` removes the *least* such material (a sparse linear
+# program, HiGHS), `method="iterative"` is a ProVAL-like heuristic that cuts with the
+# machine's head paths; `method="unconstrained"`, the pointwise least material that a
+# grinder could not cut, is shown once for comparison. The material removed is reported.
 #
 # Amplification as in the notes' tables: maximum midspan deflection over the crossing
 # divided by the static midspan deflection of the elastic beam under the truck's weight,
@@ -193,6 +197,41 @@ results = pd.DataFrame(rows)
 results.round(3)
 
 # %% [markdown]
+# ### What the machine changes
+#
+# The same criterion ground without the machine's constraints: the least material if each
+# 1 in sample could be lowered on its own. It meets the specification with less material,
+# but with notches a sample wide (the machine's "excess sag" measures them: zero for any
+# surface the machine can leave), and its slope steps reach the truck's damper as force
+# steps.
+
+# %%
+free = vb.grind(profile, 10 * ft, inch / 8, method="unconstrained")
+machine_cut = ground["1/8 in / 10 ft", "optimal"]
+for label, g in (("unconstrained", free), ("machine-cut", machine_cut)):
+    r = cross(g.profile)
+    print(f"{label:14s}: removed {g.volume / inch**2:6.2f} in^2, steepest slope "
+          f"{np.max(np.abs(np.diff(g.profile.elevation))) / profile.dx:.3f} (road "
+          f"{np.max(np.abs(np.diff(profile.elevation))) / profile.dx:.3f}), IRI "
+          f"{vb.iri(g.profile, unit='in/mi').value:.0f} in/mi (road "
+          f"{vb.iri(profile, unit='in/mi').value:.0f}), excess sag "
+          f"{vb.DEFAULT_MACHINE.excess_sag(profile, g.profile) / inch:.3f} in, amplification "
+          f"{r.daf('beam'):.3f}, min contact {r.contact_force.min() / (1000 * lbf):.1f} kip"
+          f"{' (lift-off)' if r.lift_off else ''}")
+worst = int(np.argmax(free.depth))
+window = slice(max(0, worst - 60), worst + 60)
+fig, ax = plt.subplots(figsize=(9, 3))
+xw = profile.distance[window] / ft
+ax.plot(xw, profile.elevation[window] / inch, color="0.5", lw=1, label="original")
+ax.plot(xw, free.profile.elevation[window] / inch, "C3", lw=0.9, label="unconstrained")
+ax.plot(xw, machine_cut.profile.elevation[window] / inch, "C0", lw=1.2, label="machine-cut")
+ax.set_xlabel("station (ft)")
+ax.set_ylabel("elevation (in)")
+ax.set_title("1/8 in / 10 ft around the deepest unconstrained cut")
+ax.legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
 # ### Profiles and removal depths (optimal grinding)
 
 # %%
@@ -282,17 +321,12 @@ for lam in (10, 20, 24, 40, 60):
 # %% [markdown]
 # ### Cut edges, tyre contact and lift-off
 #
-# Both grinding methods may lower neighbouring 1 in samples by very different depths: the
-# criterion constrains straightedge readings, not the slope of the cut, so the ground
-# surface can have near-vertical steps (printed below; the comb-like cuts of the 16 ft
-# and 20 ft grinds in the figure above) that no grinding head would leave.
-# The sprung-mass truck has its damper on the contact point's vertical rate, so a step
-# in slope is a step in contact force, $c\,v\,\Delta r'$ -- which is why several ground
-# profiles show wheel lift-off (negative contact force, flagged in the table) although the
-# original does not. A real tyre envelops such steps; the 250 mm moving average that the
-# IRI applies for that reason is used here as a sensitivity. The bridge amplification
-# hardly moves, the lift-off mostly disappears: the amplification results do not rest on
-# the steps.
+# The sprung-mass truck has its damper on the contact point's vertical rate, so a step in
+# slope is a step in contact force, $c\,v\,\Delta r'$. The unconstrained grind's notches are
+# such steps (its crossing above shows it); the machine-cut grinds have none -- their
+# steepest slope is below the road's (printed below). A real tyre envelops short features;
+# the 250 mm moving average that the IRI applies for that reason is used here as a
+# sensitivity: on machine-cut surfaces it changes nothing that matters.
 
 # %%
 def envelope(p, base=0.25):
@@ -335,31 +369,75 @@ if not QUICK:
           f"{g.volume / inch**2:.2f} in^2, max depth {g.max_depth / inch:.3f} in")
 
 # %% [markdown]
+# ## Grinding for the bridge instead of for a specification
+#
+# A straightedge specification limits deviations under an edge, whatever their wavelength;
+# the bridge cares about the wavelengths near $v/f_b$. `vb.grind_for_bridge` asks the
+# question directly: the least machine-cut grinding (no rougher than the road, no wheel
+# lift-off) that brings the truck's amplification under a target, a linear program on the
+# crossing's exact response to the profile, re-simulated with `crossing_response`. Its
+# vehicle starts as `crossing_response` does by default (in equilibrium riding the first
+# slope), so the specification grinds are compared here with that start too. Targets: the
+# amplification the best specification grind above reaches, and AASHTO's 1.33.
+
+# %%
+best_spec = min(CRITERIA, key=lambda c: cross(ground[c[0], "optimal"].profile,
+                                              "slope").daf("beam"))
+spec_daf = cross(ground[best_spec[0], "optimal"].profile, "slope").daf("beam")
+spec_volume = ground[best_spec[0], "optimal"].volume
+print(f"original, start on the first slope: amplification {original_slope.daf('beam'):.3f}")
+print(f"best specification grind ({best_spec[0]}): amplification {spec_daf:.3f}, removed "
+      f"{spec_volume / inch**2:.1f} in^2")
+bridge_grinds = {}
+for target in (spec_daf, 1.33):
+    t = time.perf_counter()
+    res = vb.grind_for_bridge(profile, bridge, truck, [SPEED], bridge_start=0.0,
+                              until=profile.end, target=target, static="beam")
+    bridge_grinds[target] = res
+    print(f"bridge-aware grind to {target:.3f}: amplification {res.worst_daf:.3f} "
+          f"(re-simulated; LP within {res.lp_difference:.0e}), removed "
+          f"{res.volume / inch**2:.1f} in^2 = {res.volume / spec_volume:.0%} of the "
+          f"specification grind, max depth {res.max_depth / inch:.3f} in, ground length "
+          f"{res.ground_length / ft:.1f} ft, {res.lp['rounds']} LP rounds, "
+          f"{time.perf_counter() - t:.1f} s")
+res = bridge_grinds[spec_daf]
+cplt = res.plot(bridge_start=0.0, bridge_length=L,
+                title=f"I-76 span 3: the least grinding that reaches amplification {spec_daf:.2f}")
+plt.show()
+
+# %% [markdown]
+# The bridge-aware grind reaches the best specification's amplification with a fraction of
+# its material, concentrated where the response is made (the figure's cut panel), and the
+# AASHTO target with little more: the notes' observation that the bridge-critical
+# wavelengths are what matter, turned into a cut a contractor can make.
+
+# %% [markdown]
 # ## Agreement with the notes
 #
-# * **Agrees.** With least-material grinding the amplifications follow the notes closely:
-#   about 1.94 for 1/8 in / 10 ft (notes 1.92), 1.54 for 1/16 in / 10 ft (1.6), 1.34 for
-#   1/8 in / 16 ft (1.4) and 1.26 for 1/8 in / 20 ft (1.27) -- the same order and nearly
-#   the same values: longer edges beat a tighter tolerance on a short edge, because they
-#   see the 20 ft wavelengths that excite the bridge. The notes' conclusion stands: a
+# * **Agrees.** With least-material, machine-cut grinding the amplifications follow the
+#   notes' order and come within about 0.05-0.15 of their values (the table above and the
+#   summary below): longer edges beat a tighter tolerance on a short edge, because they see
+#   the 20 ft wavelengths that excite the bridge. The notes' conclusion stands: a
 #   1/8 in / 10 ft spec leaves most of the amplification; stricter or longer
-#   straightedges remove it.
+#   straightedges remove more of it.
 # * **Differs.** The notes do not say how their profiles were "smoothed" (nor the length
 #   of the "longer" straightedge, taken here as 16 ft); grinding by least material vs by a
-#   heuristic changes the result by as much as the criterion does (the heuristic's
-#   deeper cuts give 1.13 to 1.78), so the close match of the optimal grind may be partly
-#   luck. Our original-profile amplification (about 2.0) is below the notes' 2.13 for
-#   the same profile: the notes integrate with forward Euler and omit the convective term
-#   $v\varphi'q$, and their start condition on the span is not stated (ours: at rest at
-#   the span entry; the start in equilibrium on the first slope is printed too). Ground
-#   profiles have steep cut edges; where the contact force of the linear model goes
-#   negative (wheel lift-off) it is flagged in the table, not hidden, and the 250 mm
-#   tyre-envelope check shows the amplification does not depend on them. Without the
-#   shared data the notebook runs on a generated
-#   stand-in and none of these comparisons applies.
+#   heuristic changes the result by as much as the criterion does (the heuristic's wider
+#   cuts remove more material and more of the long waves), and grinding to what a machine
+#   can cut instead of sample by sample changes it again, so a close match to the notes'
+#   numbers should not be over-read. Our original-profile amplification (about 2.0) is
+#   below the notes' 2.13 for the same profile: the notes integrate with forward Euler and
+#   omit the convective term $v\varphi'q$, and their start condition on the span is not
+#   stated (ours: at rest at the span entry; the start in equilibrium on the first slope is
+#   printed too). Where the contact force of the linear model goes negative (wheel
+#   lift-off) it is flagged in the table, not hidden. Without the shared data the notebook
+#   runs on a generated stand-in and none of these comparisons applies.
 
 # %%
 print(results[["criterion", "method", "amplification", "notes", "removed (in^2)",
                "lift-off"]].round(3).to_string(index=False))
+for target, res in bridge_grinds.items():
+    print(f"bridge-aware grind to {target:.3f} (start on the first slope): amplification "
+          f"{res.worst_daf:.3f}, removed {res.volume / inch**2:.1f} in^2")
 print(f"notebook ran in {time.perf_counter() - T0:.1f} s ({'quick' if QUICK else 'full'} mode; "
       f"{'I-76 data' if REAL else 'generated fallback profile'})")

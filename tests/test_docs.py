@@ -29,7 +29,8 @@ DOCS = ROOT / "docs"
 #: Modules whose public names must pass the docstring meta-test.
 CHECKED = ("vbictl.units", "vbictl.vehicles", "vbictl.bridges", "vbictl.simulate",
            "vbictl.coupling", "vbictl.studies", "vbictl.examples", "vbictl.plotting._crossing",
-           "vbictl.profiles", "vbictl.events", "vbictl.frequency")
+           "vbictl.profiles", "vbictl.events", "vbictl.frequency", "vbictl.remedies",
+           "vbictl.plotting._remedies")
 
 DOCS_TOOLS = ("sphinx", "numpydoc", "myst_nb", "jupytext", "pydata_sphinx_theme")
 MISSING = [m for m in DOCS_TOOLS if importlib.util.find_spec(m) is None]

@@ -73,7 +73,23 @@ _SLACK = 1e-7
 
 
 def named_vehicles(vehicles) -> dict[str, Vehicle]:
-    """``vehicles`` (a Vehicle, a list or a dict name -> Vehicle) as a dict with names."""
+    """Vehicles as a dict name -> Vehicle, with names made up where none were given.
+
+    Parameters
+    ----------
+    vehicles : Vehicle, list of Vehicle or dict
+        A list's vehicles are named ``"vehicle 1"``, ``"vehicle 2"``...
+
+    Returns
+    -------
+    dict
+
+    Examples
+    --------
+    >>> import vbictl as vb
+    >>> list(named_vehicles([vb.MovingForce(1e5), vb.MovingForce(2e5)]))
+    ['vehicle 1', 'vehicle 2']
+    """
     if isinstance(vehicles, Vehicle):
         vehicles = [vehicles]
     if isinstance(vehicles, dict):
