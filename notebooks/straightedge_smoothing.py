@@ -401,8 +401,8 @@ for target in (spec_daf, 1.33):
           f"{res.ground_length / ft:.1f} ft, {res.lp['rounds']} LP rounds, "
           f"{time.perf_counter() - t:.1f} s")
 res = bridge_grinds[spec_daf]
-cplt = res.plot(bridge_start=0.0, bridge_length=L,
-                title=f"I-76 span 3: the least grinding that reaches amplification {spec_daf:.2f}")
+cplt = res.plot(title="I-76 span 3: the least grinding that reaches amplification "
+                f"{spec_daf:.2f}")
 plt.show()
 
 # %% [markdown]

@@ -202,7 +202,8 @@ def test_plot():
     import matplotlib.pyplot as plt
 
     res = _grind(_bump_road())
-    cplt = res.plot(bridge_start=20 * ft, bridge_length=BRIDGE.length)
+    assert res.bridge_start == 20 * ft and res.bridge_length == BRIDGE.length
+    cplt = res.plot()
     assert cplt.axes.shape == (3, 1)
     assert len(cplt.lines[2, 0]) == 2  # original and ground DAF of the one vehicle
     plt.close(cplt.figure)

@@ -143,6 +143,8 @@ class BridgeGrindResult:
         ``(length, tolerance)`` of the rolling-straightedge specifications also met.
     iri_original, iri : float
         IRI (m/km) of the profile before and after.
+    bridge_start, bridge_length : float
+        Where the span lies on the profile (m), for the figure.
     lp : dict
         ``variables``, ``rows``, ``nonzeros`` of the last LP, ``rounds`` of
         constraint generation, ``seconds`` (all of the call), ``phases`` (2 when
@@ -165,6 +167,8 @@ class BridgeGrindResult:
     specs: list
     iri_original: float
     iri: float
+    bridge_start: float = 0.0
+    bridge_length: float = 0.0
     lp: dict = field(default_factory=dict)
 
     @property
@@ -524,5 +528,6 @@ def grind_for_bridge(profile: Profile, bridge: Bridge, vehicles, speeds, *,
         cases=pd.DataFrame(records), machine=machine, static=static, window=window,
         specs=specs,
         iri_original=float(iri(profile).value), iri=float(iri(ground).value),
+        bridge_start=bridge_start, bridge_length=float(bridge.length),
         lp={**size, "rounds": rounds, "seconds": time.perf_counter() - t_start,
             "phases": 1 if best is None else 2})

@@ -23,7 +23,7 @@ def bridge_grind_plot(result, *, distance_unit: str = "ft", elevation_unit: str 
     distance_unit, elevation_unit, speed_unit : str
         Axis units.
     bridge_start, bridge_length : float, optional
-        Shade the span (m, stations of the profile).
+        Shade the span (m, stations of the profile); default the result's own.
     title : str, optional
         Default: the target, volume and deepest cut.
 
@@ -55,7 +55,9 @@ def bridge_grind_plot(result, *, distance_unit: str = "ft", elevation_unit: str 
     top, bottom, legend = ground_panels(axes, result.original, result.profile, result.depth,
                                         distance_unit, elevation_unit,
                                         label=f"ground (DAF <= {result.target:.2f})")
-    if bridge_start is not None and bridge_length is not None:
+    bridge_start = result.bridge_start if bridge_start is None else bridge_start
+    bridge_length = result.bridge_length if bridge_length is None else bridge_length
+    if bridge_length > 0:
         for a in axes[:2]:
             a.axvspan(bridge_start / du, (bridge_start + bridge_length) / du, color="0.92",
                       zorder=0)
