@@ -435,14 +435,19 @@ def test_moving_forces_at_different_speeds_superpose_like_fryba():
     assert np.max(np.abs(resp.displacement - exact)) <= 1e-6 * np.max(np.abs(exact))
 
 
-def test_mixed_speed_group_fast_equals_python_control():
-    # Sprung masses at 20 and 26 m/s, the faster one starting 15 m behind (it overtakes
-    # on the span), over a rough road: the engine (default step) and interconnect() agree
-    # to 1e-5 of the peak, the default step's accuracy (tests/test_simulate.py).
+@pytest.mark.parametrize("dx", [2.0, pytest.param(0.25, marks=pytest.mark.slow)])
+def test_mixed_speed_group_fast_equals_python_control(dx):
+    # Sprung masses at 20 and 26 m/s, the faster one starting 15 m behind, over a rough
+    # road: the engine (default step) and interconnect() agree to 1e-5 of the peak, the
+    # default step's accuracy (tests/test_simulate.py). The python-control path costs
+    # ~0.1 s per node; a sample every 2 m (12 s) checks the same physics as every 0.25 m
+    # (75 s, slow), whose kinks under two axles at two speeds put a node every ~0.1 m.
     b = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4, damping_ratio=0.02)
     group = VehicleGroup([truck(8e3), truck(5e3)], [0.0, 15.0], speed_ratios=[1.0, 1.3])
     rng = np.random.default_rng(5)
-    road = vb.Profile(np.cumsum(rng.normal(0, 1e-3, 301)), dx=0.25, start=-20.0)
+    n = int(round(75.0 / dx)) + 1  # -20 to 55 m, the crossing's reach
+    road = vb.Profile(np.cumsum(rng.normal(0, 1e-3 * np.sqrt(dx / 0.25), n)), dx=dx,
+                      start=-20.0)
     fast = vb.crossing_response(b, group, road, 20.0, bridge_start=5.0)
     ref = vb.crossing_response(b, group, road, 20.0, bridge_start=5.0, method="reference")
     peak = np.max(np.abs(ref.displacement))
