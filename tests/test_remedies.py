@@ -91,6 +91,8 @@ def test_smooth_road_needs_no_grinding():
     assert res.feasible and res.volume == 0.0 and np.all(res.depth == 0.0)
     assert res.worst_daf <= vb.remedies.AASHTO_DAF
     assert res.lp["rounds"] == 1
+    # a target above the road's own worst DAF is lowered to it: grinding never raises it
+    assert res.target == pytest.approx(res.cases["daf_original"].max(), rel=3e-6)
 
 
 def _check_solution(res, road, target):

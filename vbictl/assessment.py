@@ -1130,7 +1130,8 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
                     got = _rows(part, name, vname, v, statics, static, points,
                                 remedy=None if k == 0 else label)
                     (rows if k == 0 else rem_rows).extend(got)
-                    lifted += [(label, vname, rw["speed_mph"]) for rw in got if rw["lift_off"]]
+                    where = label if len(tracks) == 1 else f"{name}, {label}"
+                    lifted += [(where, vname, rw["speed_mph"]) for rw in got if rw["lift_off"]]
                 bar.update()
             results.append(TrackAssessment(
                 name=name, profile=p, stretch=stretch, iri=r, sections=sections,

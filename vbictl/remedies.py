@@ -124,7 +124,8 @@ class BridgeGrindResult:
     max_depth, ground_length : float
         Deepest cut and length of road lowered (m).
     target : float
-        The DAF every vehicle and speed was to stay under.
+        The DAF every vehicle and speed was to stay under (at most the original's
+        worst).
     feasible : bool
         Whether the target was met within the depth limit (else the grind is the
         least material that reaches :attr:`best_achievable`).
@@ -366,7 +367,9 @@ def grind_for_bridge(profile: Profile, bridge: Bridge, vehicles, speeds, *,
     bridge_start : float
         Station of the first support, from the profile's first station (m).
     target : float, optional
-        The DAF to stay under, > 1 (default :data:`AASHTO_DAF`, 1.33).
+        The DAF to stay under, > 1 (default :data:`AASHTO_DAF`, 1.33). A target above
+        the original's worst DAF is lowered to it: the grinding never raises the worst
+        DAF (it may still be needed, to keep the wheels on the road).
     reduction : float, optional
         Instead of ``target``: cut the worst DAF of the original profile by this
         fraction (0 to 1), e.g. 0.2 for a 20 % lower worst DAF.
@@ -458,6 +461,10 @@ def grind_for_bridge(profile: Profile, bridge: Bridge, vehicles, speeds, *,
                              "not above 1 (the static response)")
     elif target is None:
         target = AASHTO_DAF
+    # Grinding must not make the bridge worse: under a target above the road's own worst
+    # DAF (ground to keep the wheels on the road, say), the worst DAF stays what it was
+    # (to the rows' margin, so that not grinding stays feasible).
+    target = min(float(target), float(original.max()) * (1 + 2 * _MARGIN))
     # the ride and machine constraints, and the optional specification
     parts = [machine.lp_constraints(road), never_rougher_constraints(road)]
     specs = _specs(spec)
