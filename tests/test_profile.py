@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import vbictl as vb
 from vbictl import Profile
 
 
@@ -121,3 +122,14 @@ def test_extend_adds_flat_road_and_says_so():
     assert p.extend().elevation.tolist() == p.elevation.tolist()
     with pytest.raises(ValueError, match="after"):
         p.extend(after=-1.0)
+
+
+def test_profile_owns_its_samples():
+    # Issue 17: a Profile kept a view of the caller's array, so a NaN written into it later
+    # reached iri() and daf() unannounced. It keeps a read-only copy.
+    z = np.zeros(2000)
+    p = Profile(z, 0.05)
+    z[500] = np.nan
+    assert np.isfinite(p.elevation).all() and np.isfinite(vb.iri(p).value)
+    with pytest.raises(ValueError, match="read-only"):
+        p.elevation[500] = np.nan

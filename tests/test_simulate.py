@@ -433,3 +433,22 @@ def test_batch_refuses_members_of_another_geometry():
     # the same layout in distinct objects is one geometry
     res = vb.batch_crossings(bridge, [pair(10.0), pair(10.0)], speeds=20.0)
     assert res["daf"][0] == pytest.approx(res["daf"][1], rel=1e-12)
+
+
+def test_daf_never_silently_nan_or_zero():
+    # Issue 17: output_points=[0.0] gave daf() = nan with only a RuntimeWarning, a window
+    # outside the crossing gave batch DAF 0, point=5 a bare IndexError, point=-1 wrapped.
+    b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4)
+    truck = vb.SprungMass.from_frequency(1e4, 3.0, 0.1)
+    at_support = vb.crossing_response(b, truck, speed=20.0, output_points=[0.0, 10.0])
+    with pytest.raises(ValueError, match="output point 0 m has no static deflection"):
+        at_support.daf()
+    assert at_support.daf(point=1) > 0.9
+    with pytest.raises(ValueError, match="point must be an output point index, 0 to 1"):
+        at_support.daf(point=5)
+    with pytest.raises(ValueError, match="point must be"):
+        at_support.daf(point=-1)
+    with pytest.raises(ValueError, match="window"):
+        vb.batch_crossings(b, truck, speeds=[20.0], window=(500.0, 600.0))
+    with pytest.raises(ValueError, match="no static deflection"):
+        vb.batch_crossings(b, truck, speeds=[20.0], output_points=[20.0])

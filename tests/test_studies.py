@@ -95,6 +95,44 @@ def test_resume_after_interruption_is_identical(tmp_path, monkeypatch):
         sweep({"bridge_frequency": [2.0]}, SMALL, dt=DT, chunk_size=2, checkpoint=tmp_path)
 
 
+def test_checkpoint_is_keyed_on_the_profile_content(tmp_path):
+    # Issue 17: two measured profiles of one name and length had the same repr, so the second
+    # sweep got the first one's DAFs back from the checkpoint. The identity is the samples.
+    base = vb.iso8608_profile(40.0, 0.1, road_class="C", seed=1, name="measured")
+    other = vb.Profile(3.0 * base.elevation, base.dx, name="measured")
+    grid = {"bridge_frequency": [3.0, 4.0]}
+    a = sweep(grid, Scenario(span=20.0, approach=8.0, profile=base), dt=DT,
+              checkpoint=tmp_path / "ck")
+    with pytest.raises(ValueError, match="different sweep"):
+        sweep(grid, Scenario(span=20.0, approach=8.0, profile=other), dt=DT,
+              checkpoint=tmp_path / "ck")
+    fresh = sweep(grid, Scenario(span=20.0, approach=8.0, profile=other), dt=DT)
+    assert not np.allclose(fresh["daf"], a["daf"])
+    # and the same sweep again resumes from it, identically
+    again = sweep(grid, Scenario(span=20.0, approach=8.0, profile=base), dt=DT,
+                  checkpoint=tmp_path / "ck")
+    xr.testing.assert_identical(again, a)
+
+
+def test_checkpoint_refuses_corrupt_and_foreign_chunks(tmp_path):
+    grid = {"bridge_frequency": [2.0, 3.0, 4.0]}
+    sweep(grid, SMALL, dt=DT, chunk_size=1, checkpoint=tmp_path / "a")
+    sweep({"bridge_frequency": [5.0, 6.0, 7.0]}, SMALL, dt=DT, chunk_size=1,
+          checkpoint=tmp_path / "b")
+    chunk = tmp_path / "a" / "chunk-000001.npz"
+    chunk.write_bytes(chunk.read_bytes()[:40])  # truncated by a crash of the disk, say
+    with pytest.raises(ValueError, match="chunk-000001.npz cannot be read"):
+        sweep(grid, SMALL, dt=DT, chunk_size=1, checkpoint=tmp_path / "a")
+    # a chunk of another sweep, copied in (or left over after its manifest was deleted)
+    (tmp_path / "b" / "chunk-000001.npz").replace(chunk)
+    with pytest.raises(ValueError, match="chunk-000001.npz belongs to a different sweep"):
+        sweep(grid, SMALL, dt=DT, chunk_size=1, checkpoint=tmp_path / "a")
+    (tmp_path / "a" / "manifest.json").write_text("{not json")
+    with pytest.raises(ValueError, match="manifest.json is not readable"):
+        sweep(grid, SMALL, dt=DT, chunk_size=1, checkpoint=tmp_path / "a")
+    assert not list((tmp_path / "a").glob(".chunk-*"))  # no temporary file left behind
+
+
 def test_dask_local_cluster_equals_in_process():
     distributed = pytest.importorskip("distributed")
     grid = {"bridge_frequency": [2.0, 3.0, 4.0], "speed": [15.0, 20.0]}

@@ -465,7 +465,16 @@ class CrossingResponse(ct.TimeResponseData):
         midspan of a simply supported beam).
         """
         return static_reference(self.bridge, self.vehicle, static,
-                                self.output_points[point])
+                                self.output_points[self._point(point)])
+
+    def _point(self, point) -> int:
+        """``point`` checked: an index of the output points (no negative wrap-around)."""
+        n = self.output_points.size
+        if (isinstance(point, bool) or not isinstance(point, (int, np.integer))
+                or not 0 <= point < n):
+            raise ValueError(f"point must be an output point index, 0 to {n - 1}, or 'all'; "
+                             f"got {point!r}")
+        return int(point)
 
     def daf(self, static: str = "model", window=None, point: int = 0) -> float:
         """Dynamic amplification factor ``max |w(x_out, t)| / static``.
@@ -486,11 +495,12 @@ class CrossingResponse(ct.TimeResponseData):
         if isinstance(point, str):
             check.choice("point", point, ("all",))
             return np.array([self.daf(static, window, k) for k in range(self.output_points.size)])
-        w = self.y[self._slices["deflection"]][point]
+        w = self.y[self._slices["deflection"]][self._point(point)]
         mask = _window_mask(self.position - self.bridge_start, window, self.bridge.length)
         if not mask.any():
             raise ValueError(f"window {window!r} contains no time point of this crossing")
-        return float(np.max(np.abs(w[mask])) / self.static_displacement(static, point))
+        return float(np.max(np.abs(w[mask])) / _nonzero_static(
+            self.static_displacement(static, point), self.output_points[point], self.bridge))
 
     def plot(self, *args, **kwargs):
         """Deflection, contact force and acceleration against position (see
@@ -510,6 +520,20 @@ def _window_mask(s, window, length) -> np.ndarray:
     if hi < lo:
         raise ValueError(f"window must be (start, end) with start <= end, got {window!r}")
     return (s >= lo - 1e-9) & (s <= hi + 1e-9)
+
+
+def _nonzero_static(value, at, bridge):
+    """A static reference that can divide: an output point on a support has none (every
+    mode shape vanishes there, to rounding: sin(pi) is 1e-16, not 0)."""
+    value = np.asarray(value, dtype=float)
+    at = np.atleast_1d(np.asarray(at, dtype=float))
+    still = np.max(np.abs(np.atleast_2d(bridge.shape(at))), axis=-1) <= 1e-9
+    bad = np.atleast_2d(value <= 0).any(axis=0) | still  # per output point (the last axis)
+    if bad.any():
+        where = at[int(np.argmax(bad))]
+        raise ValueError(f"output point {where:g} m has no static deflection (a support?): a "
+                         "DAF there is undefined; choose output_points inside a span")
+    return value
 
 
 def static_reference(bridge, vehicle, static: str, at: float) -> float:
@@ -884,9 +908,12 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
         M=M, C=C, K=K, speed=speeds, vehicle=V, accel=np.stack([blk[1] for blk in blocks]),
         W=np.stack([lm.static_load for lm in lms]), y0=y0)
     mask = _window_mask(x - bridge_start, window, ref_b.length)
+    if not mask.any():  # as CrossingResponse.daf: a DAF over no time point is undefined
+        raise ValueError(f"window {window!r} contains no time point of these crossings")
     out = _engine.run(problem, record="summary", window=mask, backend=backend)
     check.choice("static", static, ("model", "beam"))
-    statics = _static_references(bridge_list, vehicle_list, problem.W, K, static, pts)
+    statics = _nonzero_static(_static_references(bridge_list, vehicle_list, problem.W, K,
+                                                 static, pts), pts, ref_b)
 
     def squeeze(a):
         return a[:, 0] if a.ndim == 2 and a.shape[1] == 1 else a

@@ -209,10 +209,30 @@ class Scenario:
 
 
 # --------------------------------------------------------------------------- sweeps
+def _fingerprint(value):
+    """A JSON-able identity of a scenario field: a profile by its samples, not its repr
+    (two measured profiles of one name and length once shared a checkpoint)."""
+    if isinstance(value, Profile):
+        z = np.ascontiguousarray(value.elevation, dtype=float)
+        return {"profile": hashlib.sha256(z.tobytes()).hexdigest(), "dx": repr(value.dx),
+                "start": repr(value.start), "n": int(z.size)}
+    if isinstance(value, float):
+        return repr(value)  # every digit: 0.1 + 0.2 is not 0.3
+    return value
+
+
 def _definition_hash(scenario, cells, options) -> str:
-    text = json.dumps({"scenario": repr(scenario), "cells": cells, "options": options},
-                      sort_keys=True, default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    """What a checkpoint's results depend on: every scenario field by content, the cells,
+    the options, the engine backend and the vbictl version."""
+    from . import __version__
+    from ._backend import resolve_backend
+
+    identity = {f.name: _fingerprint(getattr(scenario, f.name)) for f in fields(scenario)
+                if not f.name.startswith("_")}
+    text = json.dumps({"scenario": identity, "cells": cells, "options": options,
+                       "backend": resolve_backend("auto"), "vbictl": __version__},
+                      sort_keys=True, default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
 def _run_chunk(scenario, cells, options) -> dict:
@@ -397,12 +417,16 @@ class _Checkpoint:
     """Finished chunks of a sweep, one ``.npz`` file each, tied to the sweep's definition."""
 
     def __init__(self, folder: Path, digest: str, n_chunks: int):
-        self.folder = folder
+        self.folder, self.digest = folder, digest
         folder.mkdir(parents=True, exist_ok=True)
         manifest = folder / "manifest.json"
         info = {"definition": digest, "chunks": n_chunks}
         if manifest.exists():
-            old = json.loads(manifest.read_text())
+            try:
+                old = json.loads(manifest.read_text())
+            except ValueError as exc:
+                raise ValueError(f"checkpoint manifest {manifest} is not readable JSON "
+                                 f"({exc}); delete the folder to start again") from None
             if old != info:
                 raise ValueError(f"checkpoint {folder} belongs to a different sweep "
                                  f"({old}); use another folder or delete it")
@@ -412,14 +436,34 @@ class _Checkpoint:
     def load(self) -> dict[int, dict]:
         done = {}
         for path in sorted(self.folder.glob("chunk-*.npz")):
-            with np.load(path) as f:
-                done[int(path.stem.split("-")[1])] = {k: f[k] for k in f.files}
+            try:
+                with np.load(path, allow_pickle=False) as f:
+                    data = {k: f[k] for k in f.files}
+            except Exception as exc:  # a truncated or foreign file: say which, and what to do
+                raise ValueError(f"checkpoint chunk {path} cannot be read ({exc}); delete it "
+                                 "to recompute that chunk") from None
+            # each chunk names the sweep it belongs to: a chunk of another sweep (written
+            # before its manifest was replaced) is refused, not reused
+            if str(data.pop("_definition", "")) != self.digest:
+                raise ValueError(f"checkpoint chunk {path} belongs to a different sweep; "
+                                 "use another folder or delete it")
+            done[int(path.stem.split("-")[1])] = data
         return done
 
     def save(self, i: int, result: dict) -> None:
-        tmp = self.folder / f".chunk-{i:06d}.tmp.npz"
-        np.savez(tmp, **result)
-        tmp.replace(self.folder / f"chunk-{i:06d}.npz")  # atomic: no half-written chunk
+        import os
+        import tempfile
+
+        # a temporary name of this process's own, then an atomic rename: two writers never
+        # share a half-written file, and no reader sees one
+        fd, tmp = tempfile.mkstemp(prefix=f".chunk-{i:06d}.", suffix=".npz", dir=self.folder)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, _definition=np.array(self.digest), **result)
+            os.replace(tmp, self.folder / f"chunk-{i:06d}.npz")
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
 
 
 # --------------------------------------------------------------------------- Monte Carlo

@@ -79,7 +79,9 @@ class Profile:
     Parameters
     ----------
     elevation : array_like
-        Elevations (m), upward positive, at least 2 samples, all finite.
+        Elevations (m), upward positive, at least 2 samples, all finite. The profile
+        keeps its own read-only copy (``profile.elevation`` cannot be edited in place;
+        make a new profile instead).
     dx : float
         Sample spacing (m), > 0.
     start : float, optional
@@ -100,7 +102,11 @@ class Profile:
     """
 
     def __init__(self, elevation, dx, start=0.0, name=None, metadata=None):
-        self.elevation = check.finite_array("elevation", elevation, ndim=1, min_size=2)
+        # The profile owns its samples: a copy, read-only, so that a caller's later edit
+        # (a NaN written into the array it passed) cannot reach a metric unannounced.
+        self.elevation = np.array(check.finite_array("elevation", elevation, ndim=1,
+                                                     min_size=2), dtype=float, copy=True)
+        self.elevation.setflags(write=False)
         self.dx = check.positive("dx", dx)
         self.start = check.real("start", start)
         self.name = name
