@@ -282,6 +282,37 @@ def test_vehicle_table(tmp_path, capsys):
     assert rc == 2 and "bad.csv, line 3" in err and len(err.strip().splitlines()) == 1
 
 
+def test_report_folder_holds_one_run(tmp_path, monkeypatch):
+    # Issue 17: a one-track report written into a folder of a two-track one left the stale
+    # profile_2.png / psd_2.png beside it; a new report removes vbictl's files it does not
+    # write (and leaves the user's own), and writes nothing when it fails part-way.
+    road = vb.iso8608_profile(260 * ft, 1 * inch, road_class="A", seed=5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vb.LiftOffWarning)
+        two = vb.assess([road, road.scale(2.0)], examples.notes_bridge_140ft(),
+                        examples.notes_test_truck(), [50 * mph], remedies=False)
+        one = vb.assess(road, examples.notes_bridge_140ft(), examples.notes_test_truck(),
+                        [50 * mph], remedies=False)
+    two.write_report(tmp_path)
+    (tmp_path / "notes.txt").write_text("mine")
+    assert (tmp_path / "profile_2.png").exists()
+    one.write_report(tmp_path)
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == sorted(["crossings.csv", "daf_speed.png", "notes.txt", "profile.png",
+                            "psd.png", "remedies.csv", "remedy_crossings.csv", "report.html",
+                            "summary.json"])
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    from vbictl.plotting import _assess
+
+    def broken(*args):  # the HTML fails after every figure has been drawn
+        raise RuntimeError("disk full, say")
+
+    monkeypatch.setattr(_assess, "_html", broken)
+    with pytest.raises(RuntimeError):
+        two.write_report(tmp_path)
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+
+
 def test_assessment_api_without_remedies():
     road = vb.iso8608_profile(260 * ft, 1 * inch, road_class="A", seed=5)
     with warnings.catch_warnings():

@@ -452,3 +452,19 @@ def test_daf_never_silently_nan_or_zero():
         vb.batch_crossings(b, truck, speeds=[20.0], window=(500.0, 600.0))
     with pytest.raises(ValueError, match="no static deflection"):
         vb.batch_crossings(b, truck, speeds=[20.0], output_points=[20.0])
+
+
+@pytest.mark.parametrize("kwargs, words", [
+    ({"speed": 1e-6}, "position step"), ({"speed": 20.0, "dt": 1e-9}, "position step"),
+    ({"speed": 20.0, "until": 1e7}, "of travel"), ({"speed": 20.0, "n_modes": 200}, "200 mode")])
+def test_oversized_simulations_are_refused_before_allocating(kwargs, words):
+    # Issue 17: speed=1e-6 asked for 79 GiB, dt=1e-9 18.6 GiB, n_modes=200 67 GiB,
+    # until=1e7 ran into a MemoryError: refused at once with the estimate and what to change.
+    b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4,
+                                              n_modes=kwargs.pop("n_modes", 1))
+    truck = vb.SprungMass.from_frequency(1e4, 3.0, 0.1)
+    with pytest.raises(ValueError, match="GiB") as err:
+        vb.crossing_response(b, truck, **kwargs)
+    assert words in str(err.value) and "limit" in str(err.value)
+    with pytest.raises(ValueError, match="samples"):
+        vb.iso8608_profile(1e9, 0.01, road_class="A")

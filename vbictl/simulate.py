@@ -218,10 +218,41 @@ def _profile_tables(profile, xs, axles):
     return profile.elevation_at(axle), rho * profile.slope_at(axle)
 
 
-def _geometry(bridge, vehicle, profiles, bridge_start, x_end, h_max, output_points):
+def _memory_limit() -> int:
+    """Bytes a single simulation may ask for: half the machine's memory (8 GiB if unknown)."""
+    import os
+
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 2)
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return 8 << 30
+
+
+def _check_size(bridge, vehicle, x_end, h_max, n_breakpoints, members=1):
+    """Refuse, before allocating, a grid whose tables cannot fit (naming what to change)."""
+    nodes = float(np.ceil(x_end / h_max)) + n_breakpoints
+    n, na = bridge.n_modes, vehicle.n_axles
+    nv = vehicle.n_states
+    # shape tables (3 stages x 2), profile tables, the recorded states and signals
+    per_node = 8 * (6 * na * n + 6 * na * members + 3 * members * (2 * n + nv + 3 * na + 2))
+    need = nodes * per_node
+    limit = _memory_limit()
+    if need > limit:
+        raise ValueError(
+            f"this simulation needs about {need / 2**30:.3g} GiB ({nodes:.3g} grid nodes: a "
+            f"position step of {h_max:.3g} m over {x_end:.4g} m of travel, {n} mode(s) x "
+            f"{na} axle(s), {members} member(s)); the limit is {limit / 2**30:.3g} GiB (half "
+            "this machine's memory). Raise dt or speed, shorten until/duration, keep fewer "
+            "n_modes or run fewer members at a time")
+
+
+def _geometry(bridge, vehicle, profiles, bridge_start, x_end, h_max, output_points,
+              members=1):
     axles = _axles(vehicle)
     off, rho = axles
-    x = _position_grid(x_end, h_max, _breakpoints(bridge, profiles, axles, bridge_start, x_end))
+    points = _breakpoints(bridge, profiles, axles, bridge_start, x_end)
+    _check_size(bridge, vehicle, x_end, h_max, points.size, members)
+    x = _position_grid(x_end, h_max, points)
     xs = _stage_positions(x)
     s = rho * xs[..., None] - off - bridge_start  # (3, S, na)
     # d(phi)/d(reference travel): the engine multiplies by v for the convective term
@@ -886,7 +917,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     for p in distinct:
         _check_coverage(p, _axles(ref_v), x_end)
     x, xs, axles, phi, dphi, pts = _geometry(ref_b, ref_v, distinct, bridge_start, x_end,
-                                               h_max, output_points)
+                                               h_max, output_points, members=B)
     tables = [_profile_tables(p, xs, axles) for p in
               (profile_list[:1] if shared_profile else profile_list)]
     r = np.stack([t[0] for t in tables], axis=2)

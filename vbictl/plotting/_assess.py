@@ -559,25 +559,56 @@ def write_assessment_report(assessment, out, *, dpi: int = 110, units: str = "US
 
     u = _Units.of(units)
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {}
+    # Everything is made in memory first: a failure leaves the folder as it was.
     pngs = {}
     for name, fig in assessment_figures(assessment, units=units).items():
         buf = io.BytesIO()
         fig.savefig(buf, format="png", dpi=dpi)
         plt.close(fig)
         pngs[name] = buf.getvalue()
-        (out / name).write_bytes(pngs[name])
-        paths[name] = out / name
-    files = {
+    files = {name: png for name, png in pngs.items()}
+    files.update({
         "summary.json": json.dumps(assessment.to_dict(), indent=1, allow_nan=False),
         "crossings.csv": _crossing_table(assessment.crossings, u).to_csv(index=False),
         "remedy_crossings.csv": _crossing_table(assessment.remedy_crossings, u).to_csv(
             index=False),
         "remedies.csv": _remedy_csv(assessment.remedy_table(), u).to_csv(index=False),
         "report.html": _html(assessment, pngs, u),
-    }
-    for name, text in files.items():
-        (out / name).write_text(text, encoding="utf-8")
+    })
+    return _replace_report(out, files)
+
+
+#: The files a report folder may hold; a new report removes the ones it does not write, so
+#: that a folder always holds one run (a one-track report after a two-track one, say).
+_REPORT_PATTERNS = ("report.html", "summary.json", "crossings.csv", "remedy_crossings.csv",
+                    "remedies.csv", "profile*.png", "psd*.png", "ground*.png", "daf_speed.png",
+                    "remedies.png")
+
+
+def _replace_report(out: Path, files: dict) -> dict:
+    """Write ``files`` (name -> text or bytes) into ``out`` as one run: each file under a
+    temporary name, then renamed into place, and vbictl's files of an earlier run removed."""
+    import os
+    import tempfile
+
+    out.mkdir(parents=True, exist_ok=True)
+    staged = {}
+    try:
+        for name, content in files.items():
+            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=out)
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(content if isinstance(content, bytes) else content.encode("utf-8"))
+            staged[name] = Path(tmp)
+    except BaseException:
+        for tmp in staged.values():
+            tmp.unlink(missing_ok=True)
+        raise
+    for pattern in _REPORT_PATTERNS:
+        for old in out.glob(pattern):
+            if old.name not in files:
+                old.unlink()
+    paths = {}
+    for name, tmp in staged.items():
+        os.replace(tmp, out / name)
         paths[name] = out / name
     return paths

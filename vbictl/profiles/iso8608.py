@@ -25,7 +25,7 @@ import numpy as np
 from scipy import fft
 
 from .. import _validation as check
-from .profile import Profile
+from .profile import Profile, _grid_size
 from .spectral import ProfileSpectrum, octave_bands, profile_psd
 
 __all__ = [
@@ -273,6 +273,7 @@ def iso8608_profile(length: float, dx: float, *, road_class=None, gd0=None,
         band = (ISO8608_BAND[0], min(ISO8608_BAND[1], nyquist))
     lo, hi = _check_band(band, nyquist)
     rng = _rng(seed)
+    _grid_size(length, dx, "dx")  # refuses a unit mistake (1e11 samples) before allocating
     n_samples = int(np.floor(length / dx + 1e-9)) + 1
     if n_samples < 2:
         raise ValueError(f"length must be at least dx = {dx:g} m, got {length:g}")
