@@ -133,3 +133,11 @@ def test_profile_owns_its_samples():
     assert np.isfinite(p.elevation).all() and np.isfinite(vb.iri(p).value)
     with pytest.raises(ValueError, match="read-only"):
         p.elevation[500] = np.nan
+
+
+@pytest.mark.parametrize("bad, words", [(np.array([1 + 1j, 2.0]), "complex"),
+                                        (["1", "2"], "strings"), ([True, False], "booleans")])
+def test_profile_refuses_values_that_are_not_real_numbers(bad, words):
+    # Issue 17: complex elevations and numeric strings were cast silently.
+    with pytest.raises(TypeError, match=f"elevation must be an array of real numbers, got {words}"):
+        Profile(bad, 0.1)

@@ -63,7 +63,18 @@ def positive_int(name: str, value) -> int:
 
 
 def finite_array(name: str, value, *, ndim: int | None = None, min_size: int = 0) -> np.ndarray:
-    """A float array with only finite values (and the given number of dimensions)."""
+    """A float array with only finite values (and the given number of dimensions).
+
+    Complex values, strings (even numeric ones) and booleans are refused, not cast.
+    """
+    raw = np.asarray(value)
+    if raw.dtype.kind not in "iuf":
+        kinds = {"c": "complex numbers", "U": "strings", "S": "strings", "b": "booleans",
+                 "O": "objects"}
+        if raw.dtype.kind != "O" or any(
+                isinstance(v, (str, bytes, bool, complex, np.bool_)) for v in raw.ravel()):
+            raise TypeError(f"{name} must be an array of real numbers, got "
+                            f"{kinds.get(raw.dtype.kind, raw.dtype)}")
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
