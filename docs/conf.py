@@ -127,6 +127,9 @@ LAYERS = [
     ("Profiles", ("vbictl.profiles",),
      "The :class:`~vbictl.Profile` type, file formats, roughness indices, ISO 8608, "
      "spectra, band filters, straightedge checks and grinding."),
+    ("Reference data", ("vbictl.datasets",),
+     "The study notes' public reference profiles (:mod:`vbictl.datasets`): pinned URLs and "
+     "SHA-256 hashes, local copies and a user cache first, a download otherwise."),
     ("Simulation", ("vbictl.simulate",),
      "Crossings: the fast batched engine, the python-control reference path and the "
      "results."),

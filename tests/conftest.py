@@ -1,8 +1,9 @@
 """Shared test fixtures.
 
-Real data lives in ``../shared/data`` beside the project root (read-only; see
-its README). Tests that need it take the ``shared_data`` fixture, which skips
-with a reason when the folder is absent.
+Real data are the public reference files of :mod:`vbictl.datasets` (``../shared/data``
+beside the project root when it is there, else ``$VBICTL_DATA``, the user cache or a
+download; see its README). Tests that need them take the ``shared_data`` fixture, which
+skips with the reason only when they can be had from none of these.
 """
 
 from __future__ import annotations
@@ -16,15 +17,28 @@ import pytest
 matplotlib.use("Agg")  # tests never open windows
 
 ROOT = Path(__file__).resolve().parents[1]
-SHARED_DATA = ROOT.parent / "shared" / "data"
 
 
 @pytest.fixture(scope="session")
-def shared_data() -> Path:
-    """Path of ``../shared/data``; skips the test when it is not there."""
-    if not SHARED_DATA.is_dir():
-        pytest.skip(f"reference data not found at {SHARED_DATA} (../shared/data is absent)")
-    return SHARED_DATA
+def shared_data(tmp_path_factory) -> Path:
+    """A folder laid out like ``shared/data`` holding every reference file, verified
+    against its pinned SHA-256 (:func:`vbictl.datasets.fetch`); skips when they cannot
+    be had (no local copy and no network)."""
+    from vbictl import datasets
+
+    try:
+        paths = {name: datasets.fetch(name) for name in datasets.names()}
+    except datasets.DatasetUnavailable as exc:
+        pytest.skip(f"reference data cannot be had: {exc}")
+    roots = {path.parents[len(Path(name).parts) - 1] for name, path in paths.items()}
+    if len(roots) == 1:
+        return roots.pop()
+    # the files came from several places (a partial checkout, the cache): one tree of links
+    tree = tmp_path_factory.mktemp("shared-data")
+    for name, path in paths.items():
+        (tree / name).parent.mkdir(parents=True, exist_ok=True)
+        (tree / name).symlink_to(path)
+    return tree
 
 
 @pytest.fixture(autouse=True)

@@ -30,7 +30,7 @@ DOCS = ROOT / "docs"
 CHECKED = ("vbictl.units", "vbictl.vehicles", "vbictl.bridges", "vbictl.simulate",
            "vbictl.coupling", "vbictl.studies", "vbictl.examples", "vbictl.plotting._crossing",
            "vbictl.profiles", "vbictl.events", "vbictl.frequency", "vbictl.remedies",
-           "vbictl.plotting._remedies")
+           "vbictl.plotting._remedies", "vbictl.datasets")
 
 DOCS_TOOLS = ("sphinx", "numpydoc", "myst_nb", "jupytext", "pydata_sphinx_theme")
 MISSING = [m for m in DOCS_TOOLS if importlib.util.find_spec(m) is None]

@@ -13,6 +13,9 @@ Coupling
     :func:`interconnect` -- the coupled, time-varying python-control system.
 Profiles
     :class:`Profile`.
+Reference data
+    :mod:`vbictl.datasets` -- :func:`~vbictl.datasets.fetch` a public reference profile
+    (pinned URL and SHA-256, cached), :func:`~vbictl.datasets.load_profile` it in SI.
 Simulation
     :func:`crossing_response` -> :class:`CrossingResponse`;
     :func:`batch_crossings` for many parameter sets at once.
@@ -41,6 +44,7 @@ from . import examples, units
 from .bridges import Bridge, ContinuousBeam, LumpedBridge, SimplySupportedBeam
 from . import profiles
 from .profiles import *  # noqa: F401,F403  (the profile toolkit's public names)
+from . import datasets
 from .vehicles import (GoldenCar, MovingForce, QuarterCar, SprungMass, TwoAxleTruck, Vehicle,
                        VehicleGroup)
 from .simulate import (BatchResult, CrossingResponse, LiftOffWarning, batch_crossings,
@@ -63,8 +67,8 @@ from .studies import Scenario, monte_carlo, summarize, sweep
 __version__ = "0.1.0.dev0"
 
 __all__ = [
-    "units", "examples", "Bridge", "SimplySupportedBeam", "ContinuousBeam", "LumpedBridge",
-    "Vehicle", "SprungMass",
+    "units", "examples", "datasets", "Bridge", "SimplySupportedBeam", "ContinuousBeam",
+    "LumpedBridge", "Vehicle", "SprungMass",
     "MovingForce", "QuarterCar", "GoldenCar", "interconnect", "crossing_response",
     "batch_crossings", "CrossingResponse", "BatchResult", "LiftOffWarning", "time_step_limit",
     "default_time_step", "notes_euler_response",
