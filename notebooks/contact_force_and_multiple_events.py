@@ -67,26 +67,28 @@ NOTES = {"contact force: vehicle only": (-0.4743, 2.15),
 # %% [markdown]
 # ## The profile and the approach
 #
-# The shared data are looked for in `$VBICTL_DATA`, in `shared/data` or `data` above the
-# working directory and in a few known roots; without them a seeded, generated ISO 8608
-# profile of the same length and IRI stands in (and the comparison with the notes does
-# not apply). The I-76 file covers only the span, 0 to 1679.1 in (0.9 in short of the
-# 140 ft span): the truck starts at the span entry in equilibrium on the profile's
-# initial slope, and each crossing ends at the last measured sample (`until=profile.end`,
-# 1.25 ms before the axle would reach the far support). No road is invented.
+# `vb.datasets.load_profile` reads the measured record: from `$VBICTL_DATA`, a
+# `shared/data` checkout or the user cache, else downloaded from its pinned source and
+# checked against its SHA-256. Only when it can be had from none of these (offline, no
+# copy) a seeded, generated ISO 8608 profile of the same length and IRI stands in (and
+# the comparison with the notes does not apply). The I-76 file covers only the span, 0 to
+# 1679.1 in (0.9 in short of the 140 ft span): the truck starts at the span entry in
+# equilibrium on the profile's initial slope, and each crossing ends at the last measured
+# sample (`until=profile.end`, 1.25 ms before the axle would reach the far support). No
+# road is invented.
 
 # %%
-path = vb.examples.find_data("i76/I76-span3.csv")
-REAL = path is not None
-if REAL:
-    profile = vb.read_profile_csv(path, name="I-76 span 3")
-    print(f"read {path}")
-else:
+try:
+    profile = vb.datasets.load_profile("i76/I76-span3.csv", label="I-76 span 3")
+    REAL = True
+    print(f"read {profile.metadata['source']}")
+except vb.datasets.DatasetUnavailable as exc:
+    REAL = False
     profile = vb.scale_to_iri(vb.iso8608_profile(1679.1 * inch, 25e-3, road_class="C",
                                                  seed=76, name="generated stand-in"),
                               218.8, unit="in/mi")
-    print("NOTE: ../shared/data/i76/I76-span3.csv not found (set VBICTL_DATA); using a seeded "
-          "generated ISO 8608 profile at IRI 218.8 in/mi -- NOT the notes' profile")
+    print(f"NOTE: {exc}\nUsing a seeded generated ISO 8608 profile at IRI 218.8 in/mi "
+          "instead -- NOT the notes' profile")
 print(f"{profile.name}: {len(profile)} samples, 0 to {profile.end / inch:.1f} in, "
       f"IRI {vb.iri(profile, unit='in/mi').value:.1f} in/mi")
 

@@ -51,16 +51,15 @@ L = 140 * ft
 SPEED = vb.examples.NOTES_SPEED
 F_BRIDGE = 3.0
 
-# The data: $VBICTL_DATA, or shared/data above the working directory or the package.
-path = vb.examples.find_data("i76/I76-span3.csv")
-if path is not None:
-    measured = vb.read_profile_csv(path)
-    print(f"profile: {path}")
-else:
+# The data: a local copy ($VBICTL_DATA, shared/data) or the cache, else a pinned download.
+try:
+    measured = vb.datasets.load_profile("i76/I76-span3.csv")
+    print(f"profile: {measured.metadata['source']}")
+except vb.datasets.DatasetUnavailable as exc:
     measured = vb.iso8608_profile(L - 1 * inch, 0.025, road_class="B", seed=76,
                                   name="generated ISO B")
-    print("NOTE: ../shared/data not found: using a seeded generated ISO 8608 class B profile "
-          "(seed 76) instead of I-76 span 3 -- the numbers below are not the measured ones")
+    print(f"NOTE: {exc}\nUsing a seeded generated ISO 8608 class B profile (seed 76) instead "
+          "of I-76 span 3 -- the numbers below are not the measured ones")
 # A flat 1 ft run-out: the record ends 0.9 in short of the far support.
 profile = measured.extend(after=1 * ft)
 

@@ -31,7 +31,7 @@
 # | vehicle acceleration | −310.5 | −241.8 | −28.4 % |
 # | contact force | 129753 | 124297 | −4.4 % |
 #
-# The profile is the I-76 span 3 record (`../shared/data/i76/I76-span3.csv`, inches at
+# The profile is the I-76 span 3 record (`vb.datasets` name `i76/I76-span3.csv`, inches at
 # 25 mm; the notes' later sections call it "a real profile (measured from I76, span 3)"
 # and reuse the −0.4708 in). It is one bridge length long, so the truck enters the span
 # with the profile's first sample and the bridge starts at station 0. Here the SS model
@@ -56,19 +56,18 @@ SPEED = vb.examples.NOTES_SPEED
 L = 140 * ft
 DT = 0.98425 * inch / SPEED / 8
 
-# The data: $VBICTL_DATA, or shared/data above the working directory or the package.
-path = vb.examples.find_data("i76/I76-span3.csv")
-if path is not None:
-    measured = vb.read_profile_csv(path)
+# The data: a local copy ($VBICTL_DATA, shared/data) or the cache, else a pinned download.
+try:
+    measured = vb.datasets.load_profile("i76/I76-span3.csv")
     REAL = True
-    print(f"profile: {path}")
-else:
+    print(f"profile: {measured.metadata['source']}")
+except vb.datasets.DatasetUnavailable as exc:
     measured = vb.iso8608_profile(L - 1 * inch, 0.025, road_class="B", seed=76,
                                   name="generated ISO B")
     REAL = False
-    print("NOTE: ../shared/data not found: using a seeded generated ISO 8608 class B profile "
-          "(seed 76) of one span length instead of I-76 span 3 -- the numbers below are NOT "
-          "comparable with the notes' table")
+    print(f"NOTE: {exc}\nUsing a seeded generated ISO 8608 class B profile (seed 76) of one "
+          "span length instead of I-76 span 3 -- the numbers below are NOT comparable with "
+          "the notes' table")
 print(f"{measured.name}: {len(measured)} samples at {measured.dx / inch:.5f} in, "
       f"{measured.length / ft:.2f} ft, IRI {vb.iri(measured, unit='in/mi').value:.0f} in/mi")
 

@@ -100,22 +100,23 @@ print(f"EI(mode) / EI(beam) = {ratio:.5f};  96/pi^4 = {96 / np.pi**4:.5f}")
 # ## The profile
 #
 # The notes ran this span on the artificial ISO 8608 validation profile
-# `ISO_C10-300e-06_w-2_1.csv` with the bridge starting at 320 ft. It is looked for in
-# `$VBICTL_DATA`, in `shared/data` or `data` above the working directory and in a few
-# known roots; without it a seeded profile with the same ISO parameters
-# ($G_d(n_0) = 300\times10^{-6}$ m³, $w = 2$) stands in.
+# `ISO_C10-300e-06_w-2_1.csv` with the bridge starting at 320 ft.
+# `vb.datasets.load_profile` reads it from a local copy or the cache, or downloads it
+# from its pinned source; only when it can be had from none of these (offline) a seeded
+# profile with the same ISO parameters ($G_d(n_0) = 300\times10^{-6}$ m³, $w = 2$)
+# stands in.
 
 # %%
-path = vb.examples.find_data("iso8608-validation/ISO_C10-300e-06_w-2_1.csv")
-REAL = path is not None
-if REAL:
-    profile = vb.read_profile_csv(path, name="ISO_C10-300e-06_w-2_1")
-    print(f"read {path}")
-else:
+try:
+    profile = vb.datasets.load_profile("iso8608-validation/ISO_C10-300e-06_w-2_1.csv")
+    REAL = True
+    print(f"read {profile.metadata['source']}")
+except vb.datasets.DatasetUnavailable as exc:
+    REAL = False
     profile = vb.iso8608_profile(656 * ft, 1 * inch, gd0=300e-6, waviness=2.0, seed=8608,
                                  name="generated stand-in (Gd 300e-6, w 2)")
-    print("NOTE: the validation profile was not found (set VBICTL_DATA); using a seeded "
-          "generated ISO 8608 profile -- NOT the notes' profile")
+    print(f"NOTE: {exc}\nUsing a seeded generated ISO 8608 profile instead -- NOT the "
+          "notes' profile")
 print(f"{profile.name}: {profile.end / ft:.0f} ft at {profile.dx / inch:.3f} in, "
       f"IRI {vb.iri(profile, unit='in/mi').value:.0f} in/mi; bridge from "
       f"{BRIDGE_START / ft:.0f} to {(BRIDGE_START + L) / ft:.0f} ft")

@@ -153,22 +153,21 @@ print("deflection relative to SS 1 mode:", ratio.round(4).to_dict())
 #
 # The notes' "140ft_span SLG, mode 1 only, 0 % bridge damping" comparison, on the
 # artificial ISO 8608 profile `ISO_C10-300e-06_w-2_1.csv` (inch CSV) with the bridge from
-# 320 ft. `vb.examples.find_data` looks for it under `$VBICTL_DATA`, then in a
-# `shared/data` folder above the working directory or the installed package; without it
-# a seeded ISO 8608 class C profile ($w = 2$) of the same length stands in.
+# 320 ft. `vb.datasets.load_profile` reads it from `$VBICTL_DATA`, a `shared/data`
+# checkout or the user cache, or downloads it from its pinned source; only offline,
+# without a copy, a seeded ISO 8608 class C profile ($w = 2$) of the same length stands in.
 
 # %%
 START = vb.examples.NOTES_BRIDGE_START
 L140 = 140 * ft
-path = vb.examples.find_data("iso8608-validation/ISO_C10-300e-06_w-2_1.csv")
-if path is not None:
-    road = vb.read_profile_csv(path)
-    print(f"validation profile: {path} ({road.length / ft:.0f} ft)")
-else:
+try:
+    road = vb.datasets.load_profile("iso8608-validation/ISO_C10-300e-06_w-2_1.csv")
+    print(f"validation profile: {road.metadata['source']} ({road.length / ft:.0f} ft)")
+except vb.datasets.DatasetUnavailable as exc:
     road = vb.iso8608_profile(START + L140 + 10.0, 0.025, road_class="C", seed=2026,
                               name="generated ISO C")
-    print("NOTE: shared data not found; using a seeded generated ISO 8608 class C profile "
-          "instead, so the numbers below are not those of the notes' validation profile")
+    print(f"NOTE: {exc}\nUsing a seeded generated ISO 8608 class C profile instead, so the "
+          "numbers below are not those of the notes' validation profile")
 if QUICK:
     road = road.resample(3 * inch)
 

@@ -71,27 +71,25 @@ L = bridge.length
 # %% [markdown]
 # ## The profile
 #
-# The shared reference data live outside the project (`../shared/data`). The notebook
-# looks for them in `$VBICTL_DATA`, then in `shared/data` (or `data`) above the working
-# directory, then in a few known roots. Without them it falls back to a seeded,
-# generated ISO 8608 profile of the same length, spacing and IRI as the I-76 span, and
-# says so -- the numbers are then *not* comparable with the notes.
+# The reference data are public files that vbictl does not ship:
+# `vb.datasets.load_profile` reads the I-76 record from `$VBICTL_DATA`, a `shared/data`
+# checkout or the user cache, or downloads it from its pinned source (checked against its
+# SHA-256). Only when it can be had from none of these (offline, no copy) the notebook
+# falls back to a seeded, generated ISO 8608 profile of the same length, spacing and IRI
+# as the I-76 span, and says so -- the numbers are then *not* comparable with the notes.
 
 # %%
 I76_IRI = 218.8   # in/mi, the IRI of I76-span3.csv (for the fallback)
-path = vb.examples.find_data("i76/I76-span3.csv")
-if path is not None:
-    profile = vb.read_profile_csv(path, distance_unit="in", elevation_unit="in",
-                                  name="I-76 span 3")
+try:
+    profile = vb.datasets.load_profile("i76/I76-span3.csv", label="I-76 span 3")  # inches
     REAL = True
-    print(f"read {path}")
-else:
+    print(f"read {profile.metadata['source']}")
+except vb.datasets.DatasetUnavailable as exc:
     gen = vb.iso8608_profile(1679.1 * inch, 25e-3, road_class="C", waviness=2.0, seed=76,
                              name="generated stand-in for I-76 span 3")
     profile = vb.scale_to_iri(gen, I76_IRI, unit="in/mi")
     REAL = False
-    print("NOTE: ../shared/data/i76/I76-span3.csv not found (set VBICTL_DATA to the data "
-          "folder); using a seeded generated ISO 8608 profile scaled to IRI "
+    print(f"NOTE: {exc}\nUsing a seeded generated ISO 8608 profile scaled to IRI "
           f"{I76_IRI} in/mi instead -- results are NOT the notes' profile")
 print(f"{profile.name}: {len(profile)} samples at {profile.dx / inch:.4f} in, "
       f"{profile.start / inch:g} to {profile.end / inch:.1f} in; "

@@ -24,7 +24,7 @@
 # Models: the 140 ft, 2000 slinch, 3 Hz bridge (`vb.examples.notes_bridge_140ft()`) and
 # the 200 slinch, 3.2 Hz, 20 % test truck (`vb.examples.notes_test_truck()`), at 720 and
 # 1080 in/s; then a stiffer 4.5 Hz bridge of the same mass at 1080 in/s. Profile: the
-# measured I-76 span 3 record (`../shared/data/i76/I76-span3.csv`), one span long, the
+# measured I-76 span 3 record (`vb.datasets` name `i76/I76-span3.csv`), one span long, the
 # truck entering with its first sample (as in the realistic-parameter-set notebook).
 
 # %%
@@ -71,15 +71,14 @@ print(bands.round(4).to_string())
 # more than the others do.
 
 # %%
-path = vb.examples.find_data("i76/I76-span3.csv")
-if path is not None:
-    measured = vb.read_profile_csv(path)
-    print(f"profile: {path}")
-else:
+try:  # a local copy ($VBICTL_DATA, shared/data) or the cache, else a pinned download
+    measured = vb.datasets.load_profile("i76/I76-span3.csv")
+    print(f"profile: {measured.metadata['source']}")
+except vb.datasets.DatasetUnavailable as exc:
     measured = vb.iso8608_profile(L - 1 * inch, 0.025, road_class="B", seed=76,
                                   name="generated ISO B")
-    print("NOTE: ../shared/data not found: using a seeded generated ISO 8608 class B profile "
-          "(seed 76) instead of I-76 span 3 -- the DAFs below are not the measured profile's")
+    print(f"NOTE: {exc}\nUsing a seeded generated ISO 8608 class B profile (seed 76) instead "
+          "of I-76 span 3 -- the DAFs below are not the measured profile's")
 # A flat 1 ft run-out: the record ends 0.9 in short of the far support.
 profile = measured.extend(after=1 * ft)
 

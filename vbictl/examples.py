@@ -1,7 +1,10 @@
 """The study notes' parameter sets, as ready-made models (US customary in, SI inside).
 
 These are the bridges, vehicles and speeds the notes' studies use; the demo, the
-notebooks and the tests build on them so the numbers live in one place.
+notebooks and the tests build on them so the numbers live in one place. The notes'
+measured and artificial profiles are reference files, read with :mod:`vbictl.datasets`
+(e.g. ``datasets.load_profile("i76/I76-span3.csv")``, the notes' "real profile, I76
+span 3").
 
 Examples
 --------
@@ -14,14 +17,11 @@ Examples
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 from .bridges import SimplySupportedBeam
 from .units import ft, inch, kip, lbf, slinch
 from .vehicles import SprungMass
 
-__all__ = ["find_data", "notes_bridge_140ft", "notes_bridge_200ft", "notes_bridge_40ft",
+__all__ = ["notes_bridge_140ft", "notes_bridge_200ft", "notes_bridge_40ft",
            "notes_test_truck", "notes_benchmark_truck", "NOTES_SPEED", "NOTES_APPROACH",
            "NOTES_BRIDGE_START"]
 
@@ -128,31 +128,3 @@ def notes_benchmark_truck() -> SprungMass:
     m = 100 * kip / 9.80665
     k = 10 * kip / ft
     return SprungMass.from_damping_ratio(m, k, 1.0)
-
-
-def find_data(relative: str | os.PathLike) -> Path | None:
-    """Locate a file of the reference data set (``shared/data`` beside a checkout).
-
-    Looks in ``$VBICTL_DATA``, then in a ``shared/data`` folder in the working
-    directory or any folder above it, then above the installed package (a
-    source checkout's ``../shared/data``). Returns None when the file is not
-    found, so notebooks and scripts can fall back to generated data and say so.
-
-    Parameters
-    ----------
-    relative : str or path
-        The file under the data root, e.g. ``"i76/I76-span3.csv"``.
-
-    Returns
-    -------
-    pathlib.Path or None
-
-    Examples
-    --------
-    >>> find_data("no/such/file.csv") is None
-    True
-    """
-    roots = [Path(os.environ["VBICTL_DATA"])] if os.environ.get("VBICTL_DATA") else []
-    for base in (Path.cwd(), Path(__file__).resolve().parent):
-        roots += [p / "shared" / "data" for p in (base, *base.parents)]
-    return next(((r / relative).resolve() for r in roots if (r / relative).is_file()), None)
