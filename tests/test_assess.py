@@ -153,6 +153,10 @@ def test_example_end_to_end(tmp_path, capsys):
                           "--speeds", "45mph:55mph:10mph", "--out", str(out)], capsys)
     assert rc == 0
     assert "DAF" in stdout and "report:" in stdout
+    # a 300 ft profile in 0.1 mi segments: one partial segment, said as such
+    segments = "1 partial segment of 299.2 ft (shorter than the 528 ft segment length)"
+    assert segments in stdout and "segment(s)" not in stdout
+    assert segments in (out / "report.html").read_text(encoding="utf-8")
     summary = _check_files(out)
     road = vb.iso8608_profile(300 * ft, 1 * inch, road_class="B", seed=2024)
     track = summary["tracks"][0]

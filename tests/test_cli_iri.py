@@ -42,6 +42,9 @@ def test_report_matches_library(two_tracks, capsys):
     assert float(rows["2"][1]) == pytest.approx(expected.segments["start"].iloc[1] / ft, abs=0.006)
     assert "LEFT" in out and "RIGHT" in out and "MRI" in out
     assert "*" in rows[str(len(expected.segments))][2]  # the partial last segment is marked
+    assert f"* partial: the profile ends inside the last segment " \
+           f"({expected.describe_segments(ft, 'ft')})" in out
+    assert "segments of 528 ft and 1 partial segment of " in out
 
 
 def test_continuous_and_csv(tmp_path, capsys):

@@ -622,8 +622,7 @@ class Assessment:
             parts = "".join(f", {k} {v * 63.36:.1f}" for k, v in t.sections.items()
                             if v is not None)
             out.append(f"  IRI {t.iri.value * 63.36:.1f} in/mi overall{parts}; "
-                       f"{len(t.iri.segments)} segment(s) of "
-                       f"{self.settings['segment_length'] / ft:g} ft")
+                       f"{t.iri.describe_segments(ft, 'ft')}")
             ci = t.continuous_iri
             k = int(ci["iri"].idxmax())
             out.append(f"  continuous IRI ({self.settings['continuous_iri_base'] / ft:g} ft) max "

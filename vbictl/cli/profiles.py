@@ -128,7 +128,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"IRI ({args.unit})")
     print(_table(header, rows))
     if segment is not None and results[0].segments["partial"].any():
-        print("* partial last segment (the profile ends inside it)")
+        print(f"* partial: the profile ends inside the last segment "
+              f"({results[0].describe_segments(sscale, sunit)})")
 
     if args.continuous:
         base_length = parse_quantity(args.continuous, name="--continuous", default_unit="m")

@@ -354,8 +354,8 @@ def _track_html(a, t, pngs, suffix, u) -> str:
     rows += [[k, f"{v / iu:.3g}"] for k, v in sec.items() if v is not None]
     out.append(_table(["range", f"IRI ({Ri})"], rows))
     seg = t.iri.segments
-    out.append(f"<p>Segments of {a.settings['segment_length'] / lu:.4g} {L} from the first "
-               "station:</p>")
+    out.append(f"<p>Per segment, from the first station: "
+               f"{e(t.iri.describe_segments(lu, L))}.</p>")
     out.append(_table([f"from ({L})", f"to ({L})", f"IRI ({Ri})", "partial"],
                       [[f"{r.start / lu:.1f}", f"{r.end / lu:.1f}", f"{r.iri / iu:.3g}",
                         "yes" if r.partial else "no"] for r in seg.itertuples()], left=0))

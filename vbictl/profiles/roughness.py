@@ -374,6 +374,8 @@ class IRIResult:
         :attr:`segments`, which is built from them when first read.
     segment_columns : tuple of str
         See ``segment_rows``.
+    segment_length : float or None
+        The nominal segment length (m) asked for; None: one row for the range.
 
     Examples
     --------
@@ -397,6 +399,7 @@ class IRIResult:
     # a DataFrame costs more than filtering a 10-mile profile: built when first read
     segment_rows: list = field(default_factory=list, repr=False)
     segment_columns: tuple = field(default=(), repr=False)
+    segment_length: float | None = None
 
     @cached_property
     def segments(self):
@@ -404,6 +407,47 @@ class IRIResult:
         import pandas as pd
 
         return pd.DataFrame(self.segment_rows, columns=list(self.segment_columns))
+
+    def describe_segments(self, unit: float = 1.0, unit_name: str = "m") -> str:
+        """The segments in words: ``"2 segments of 528 ft and 1 partial segment of 73.1 ft"``.
+
+        A partial segment (the profile ends inside it) is given by its counted length:
+        the moving average's look-ahead leaves the last ``(k - 1) dx`` uncounted, so a
+        300 ft profile sampled at 1 in, in 0.1 mi segments, reads "1 partial segment of
+        299.2 ft (shorter than the 528 ft segment length)".
+
+        Parameters
+        ----------
+        unit : float
+            SI value of the unit lengths are written in, e.g. ``vbictl.units.ft``.
+        unit_name : str
+            Its name, e.g. ``"ft"``.
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> r = iri(Profile(np.zeros(5001), dx=0.05), segment_length=100.0)
+        >>> r.describe_segments()
+        '2 segments of 100 m and 1 partial segment of 49.8 m'
+        >>> iri(Profile(np.zeros(401), dx=0.05), segment_length=100.0).describe_segments()
+        '1 partial segment of 19.8 m (shorter than the 100 m segment length)'
+        """
+        rows = self.segment_rows
+        if self.segment_length is None:
+            return f"1 segment of {sum(r['length'] for r in rows) / unit:.4g} {unit_name} " \
+                   "(the counted range)"
+        nominal = f"{self.segment_length / unit:.4g} {unit_name}"
+        full = sum(not r["partial"] for r in rows)
+        parts = [f"{full} segment{'s' if full != 1 else ''} of {nominal}"] if full else []
+        for r in rows:
+            if r["partial"]:
+                parts.append(f"1 partial segment of {r['length'] / unit:.4g} {unit_name}")
+        text = " and ".join(parts)
+        return text if full else f"{text} (shorter than the {nominal} segment length)"
 
     def __float__(self) -> float:
         return float(self.value)
@@ -612,7 +656,8 @@ def iri(profile: Profile, *, segment_length=None, start=None, over=None, init: s
     return IRIResult(value=float(total / (hi - lo) * factor), unit=unit,
                      start=float(steps.x0), end=float(stop), init=init, base=base,
                      name=profile.name, counted_from=float(origin), segment_rows=rows,
-                     segment_columns=("start", "end", "iri", "length", "partial"))
+                     segment_columns=("start", "end", "iri", "length", "partial"),
+                     segment_length=segment_length)
 
 
 def mri(left: Profile, right: Profile, *, segment_length=None, start=None, over=None,
@@ -660,7 +705,8 @@ def mri(left: Profile, right: Profile, *, segment_length=None, start=None, over=
                      end=float(stop), init=init, base=base, name="MRI",
                      tracks={"left": lv, "right": rv}, counted_from=float(origin),
                      segment_rows=rows, segment_columns=("start", "end", "iri", "left", "right",
-                                                         "length", "partial"))
+                                                         "length", "partial"),
+                     segment_length=segment_length)
 
 
 def hri(left: Profile, right: Profile, **options) -> IRIResult:
