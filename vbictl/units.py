@@ -24,7 +24,7 @@ import numpy as np
 __all__ = [
     "m", "mm", "km", "inch", "ft", "mile", "kg", "slinch", "slug", "N", "kN", "lbf", "kip",
     "s", "mph", "kmh", "g", "Pa", "psi", "ksi", "m_per_km", "in_per_mi",
-    "iri_to_in_per_mi", "iri_to_m_per_km", "parse_quantity",
+    "iri_to_in_per_mi", "iri_to_m_per_km", "parse_quantity", "DIMENSIONS",
 ]
 
 m = 1.0  #: metre (m)
@@ -89,24 +89,55 @@ def iri_to_m_per_km(value):
 _UNIT_NAMES = {
     "m": m, "mm": mm, "km": km, "in": inch, "inch": inch, "ft": ft, "mi": mile, "mile": mile,
     "kg": kg, "slinch": slinch, "slug": slug, "N": N, "kN": kN, "lbf": lbf, "lb": lbf,
-    "kip": kip, "s": s, "Hz": 1.0, "mph": mph, "kmh": kmh, "km/h": kmh, "m/s": 1.0,
+    "kip": kip, "s": s, "ms": 1e-3, "Hz": 1.0, "mph": mph, "kmh": kmh, "km/h": kmh, "m/s": 1.0,
     "in/s": inch, "ft/s": ft, "lbf/in": lbf / inch, "lb/in": lbf / inch, "kip/in": kip / inch,
     "kip/ft": kip / ft, "N/m": 1.0, "kN/m": 1e3, "m/km": m_per_km, "in/mi": in_per_mi,
-    "Pa": Pa, "psi": psi, "ksi": ksi, "": 1.0,
+    "Pa": Pa, "psi": psi, "ksi": ksi, "kg/m": 1.0, "slinch/in": slinch / inch,
+    "slinch/ft": slinch / ft, "slug/ft": slug / ft,
+    # flexural rigidity, written N*m^2 or Nm2 (the "*" and "^" are optional)
+    "Nm2": 1.0, "kNm2": 1e3, "lbfin2": lbf * inch**2, "lbin2": lbf * inch**2,
+    "kipin2": kip * inch**2, "kipft2": kip * ft**2, "": 1.0,
 }
 
+#: The units of each kind of quantity (keys of the unit table, without ``*`` and ``^``):
+#: :func:`parse_quantity` refuses a unit of another kind when given ``dimension=``.
+DIMENSIONS = {
+    "length": ("m", "mm", "km", "in", "inch", "ft", "mi", "mile"),
+    "speed": ("m/s", "mph", "kmh", "km/h", "in/s", "ft/s"),
+    "mass": ("kg", "slinch", "slug"),
+    "mass per length": ("kg/m", "slinch/in", "slinch/ft", "slug/ft"),
+    "force": ("N", "kN", "lbf", "lb", "kip"),
+    "stiffness": ("N/m", "kN/m", "lbf/in", "lb/in", "kip/in", "kip/ft"),
+    "flexural rigidity": ("Nm2", "kNm2", "lbfin2", "lbin2", "kipin2", "kipft2"),
+    "frequency": ("Hz",),
+    "time": ("s", "ms"),
+}
 
-def parse_quantity(text: str, *, name: str = "value", default_unit: str = "") -> float:
+#: The unit an error message suggests for each kind of quantity (US customary first).
+_SUGGESTED = {"length": "ft", "speed": "mph", "mass": "slinch", "mass per length": "kg/m",
+              "force": "lbf", "stiffness": "lbf/in", "flexural rigidity": "lbf*in^2",
+              "frequency": "Hz", "time": "s"}
+
+
+def parse_quantity(text: str, *, name: str = "value", default_unit: str = "",
+                   dimension: str | None = None, require_unit: bool = False) -> float:
     """Parse ``"140ft"``, ``"0.125in"``, ``"3Hz"`` or ``"2000 slinch"`` into SI.
 
     Parameters
     ----------
     text : str
-        A number followed by an optional unit from the table of known units.
+        A number followed by an optional unit from the table of known units
+        (``*`` and ``^`` in a unit are optional: ``lbf*in^2`` is ``lbfin2``).
     name : str
         The parameter name used in error messages.
     default_unit : str
         Unit assumed when ``text`` has none.
+    dimension : str, optional
+        A key of :data:`DIMENSIONS` (``"length"``, ``"speed"``...): a unit of
+        another kind is an error.
+    require_unit : bool
+        A number without a unit is an error (0 excepted: zero is zero in every
+        unit) -- the command line's rule.
 
     Examples
     --------
@@ -114,15 +145,33 @@ def parse_quantity(text: str, *, name: str = "value", default_unit: str = "") ->
     3.048
     >>> parse_quantity("3 Hz")
     3.0
+    >>> round(parse_quantity("34.5908e12 lbf*in^2", dimension="flexural rigidity") / 1e9, 3)
+    99.27
+    >>> parse_quantity("100", name="--approach", dimension="length", require_unit=True)
+    Traceback (most recent call last):
+    ...
+    ValueError: --approach: '100' has no unit; give a length with its unit, e.g. --approach 100ft
     """
     import re
 
     number = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-    match = re.fullmatch(rf"\s*({number})\s*([A-Za-z/]*)\s*", str(text))
+    match = re.fullmatch(rf"\s*({number})\s*([A-Za-z][A-Za-z0-9/*^]*)?\s*", str(text))
     if not match:
         raise ValueError(f"{name}: cannot read {text!r} as a number with a unit (e.g. '140ft')")
-    unit = match.group(2) or default_unit
+    value = float(match.group(1))
+    given = (match.group(2) or "").replace("*", "").replace("^", "")
+    if not given and require_unit:
+        if value == 0:
+            return 0.0
+        kind = dimension or "quantity"
+        unit = _SUGGESTED.get(dimension, "ft")
+        raise ValueError(f"{name}: {text.strip()!r} has no unit; give a {kind} with its unit, "
+                         f"e.g. {name} {match.group(1)}{unit}")
+    unit = given or default_unit
     if unit not in _UNIT_NAMES:
-        known = ", ".join(sorted(u for u in _UNIT_NAMES if u))
+        known = ", ".join(sorted(u for u in (DIMENSIONS.get(dimension) or _UNIT_NAMES) if u))
         raise ValueError(f"{name}: unknown unit {unit!r} in {text!r}; known units: {known}")
-    return float(match.group(1)) * _UNIT_NAMES[unit]
+    if dimension is not None and unit not in DIMENSIONS[dimension]:
+        raise ValueError(f"{name}: {text.strip()!r} is not a {dimension}; {dimension} units: "
+                         f"{', '.join(DIMENSIONS[dimension])}")
+    return value * _UNIT_NAMES[unit]
