@@ -201,7 +201,8 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
     # approach is not on it -- a one-line error that says what to do
     rc, _, err = _run(base + ["--out", str(tmp_path / "no")], capsys)
     assert rc == 2 and len(err.strip().splitlines()) == 1
-    assert "approach" in err and "0 starts the vehicle at the bridge entry" in err
+    assert "needs 240.00 ft: --approach 100 ft + span 140 ft; give a shorter --approach" in err
+    assert "0 starts the vehicle at the bridge entry" in err
     out = tmp_path / "i76"
     rc, _, _ = _run(base + ["--approach", "0", "--out", str(out)], capsys)
     assert rc == 0
@@ -226,16 +227,31 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, words", [
     ([], "PROFILE"),
-    (["--example", "--span", "140ft", "--EI", "3e10"], "exactly one of"),
-    (["--example", "--span", "140ft", "--EI", "3e10", "--frequency", "3Hz", "--mass", "1e5"],
+    (["--example", "--span", "140ft", "--EI", "3e10Nm2"], "exactly one of"),
+    (["--example", "--span", "140ft", "--EI", "3e10Nm2", "--frequency", "3Hz", "--mass", "1e5kg"],
      "exactly one of"),
     (["--example", "--vehicle", "bus"], "unknown vehicle"),
     (["--example", "--speeds", "70mph:30mph:5mph"], "--speeds"),
     (["--example", "--speeds", "fast"], "--speeds"),
     (["--example", "--approach=-5ft"], "--approach"),
-    (["--example", "--span", "140ft,abc", "--frequency", "3Hz", "--mass", "1e5"], "--span"),
-    (["no-such-file.csv", "--span", "140ft", "--frequency", "3Hz", "--mass", "1e5"],
+    (["--example", "--span", "140ft,abc", "--frequency", "3Hz", "--mass", "1e5kg"], "--span"),
+    (["no-such-file.csv", "--span", "140ft", "--frequency", "3Hz", "--mass", "1e5kg"],
      "no-such-file"),
+    # the unit rule: a bare number is an error naming the option, with an example
+    (["--example", "--approach", "100"],
+     "--approach: '100' has no unit; give a length with its unit, e.g. --approach 100ft"),
+    (["--example", "--speeds", "30:70:5"], "--speeds: '30' has no unit"),
+    (["--example", "--span", "140", "--frequency", "3Hz", "--mass", "2000slinch"],
+     "--span: '140' has no unit"),
+    (["--example", "--span", "140ft", "--frequency", "3", "--mass", "2000slinch"],
+     "--frequency: '3' has no unit; give a frequency with its unit, e.g. --frequency 3Hz"),
+    (["--example", "--span", "140ft", "--EI", "34.5908e12", "--mass", "2000slinch"],
+     "--EI: '34.5908e12' has no unit; give a flexural rigidity"),
+    (["--example", "--dt", "0.001"], "--dt: '0.001' has no unit; give a time"),
+    (["--example", "--segment-length", "528"], "--segment-length: '528' has no unit"),
+    (["--example", "--wheelbase", "12"], "--wheelbase: '12' has no unit"),
+    (["--example", "--approach", "3Hz"], "--approach: '3Hz' is not a length"),
+    (["--example", "--speeds", "30ft:70ft:5ft"], "--speeds: '30ft' is not a speed"),
     (["--example", "--track", "left"], "ERD"),
     (["--example", "--target", "0.9"], "--target"),
     (["--example", "--target", "fast"], "--target"),
@@ -247,6 +263,21 @@ def test_bad_input_exits_2_with_one_line(argv, words, tmp_path, capsys):
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("vbictl assess: error:")
     assert words in lines[0]
+
+
+def test_a_profile_too_short_for_the_approach_names_the_option(tmp_path, capsys):
+    short = tmp_path / "short.csv"
+    vb.write_profile_csv(short, vb.iso8608_profile(150 * ft, 1 * inch, road_class="B", seed=3))
+    rc, _, err = _run(["assess", str(short), "--span", "140ft", "--frequency", "3Hz", "--mass",
+                       "2000slinch", "--speeds", "50mph", "--no-remedies", "--out",
+                       str(tmp_path / "out")], capsys)
+    assert rc == 2 and len(err.strip().splitlines()) == 1
+    assert "needs 240.00 ft: --approach 100 ft + span 140 ft; give a shorter --approach (0" in err
+    assert "bridge_start" not in err  # the library's keyword, not an option
+    with pytest.raises(ValueError, match=r"approach \(bridge_start\) 100 ft"):
+        vb.assess(vb.read_profile_csv(short), examples.notes_bridge_140ft(),
+                  {"t": examples.notes_test_truck()}, [50 * mph], bridge_start=100 * ft,
+                  remedies=False)
 
 
 def test_more_than_one_span(tmp_path, capsys):

@@ -32,3 +32,7 @@ def test_demo_bad_input_exits_2(tmp_path, capsys):
     assert err.startswith("vbictl demo: error:") and "road_class" in err
     assert main(["demo", "--out", str(tmp_path), "--speed", "fast"]) == 2
     assert "--speed" in capsys.readouterr().err
+    # the unit rule: a bare speed is refused, naming the option and showing a unit
+    assert main(["demo", "--out", str(tmp_path), "--speed", "720"]) == 2
+    assert "--speed: '720' has no unit; give a speed with its unit, e.g. --speed 720mph" \
+        in capsys.readouterr().err

@@ -83,11 +83,48 @@ def test_over_reproduces_iso_iri_file(shared_data, capsys):
     assert float(row[1]) == pytest.approx(100.0) and float(row[3]) == pytest.approx(100, rel=0.01)
 
 
+def test_irregular_stations_speak_in_options(tmp_path, capsys):
+    # `vbictl iri profile_2.txt`: the advice is the option, not the library's resample=dx
+    path = tmp_path / "irregular.txt"
+    x = np.sort(np.concatenate([np.arange(0, 100, 0.25), [10.1, 50.3]]))
+    path.write_text("".join(f"{a:.4f} {0.001 * np.sin(a):.6f}\n" for a in x))
+    argv = ["iri", str(path), "--distance-unit", "m", "--elevation-unit", "m"]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert "stations are not uniform" in err and "pass --resample DX (e.g. --resample 0.25m)" in err
+    assert "resample=" not in err and "\n" not in err
+    assert cli.main(argv + ["--resample", "0.25"]) == 2  # the rule: the spacing needs a unit
+    assert "--resample: '0.25' has no unit" in capsys.readouterr().err
+    assert cli.main(argv + ["--resample", "0.25m"]) == 0
+
+
+def test_sroubek_profile_2(shared_data, capsys):
+    path = shared_data / "sroubek" / "profile_2.txt"
+    assert cli.main(["iri", str(path), "--distance-unit", "m", "--elevation-unit", "m"]) == 2
+    assert "pass --resample DX" in capsys.readouterr().err
+    assert cli.main(["iri", str(path), "--distance-unit", "m", "--elevation-unit", "m",
+                     "--resample", "0.25m"]) == 0
+
+
+def test_erd_without_units_names_the_options(tmp_path, capsys):
+    path = tmp_path / "nounits.erd"
+    path.write_text("ERDFILEV2.00\n 1, 3, -1, 1, 5, 0.25, -1,\nSHORTNAML\nEND\n0\n1\n0\n")
+    assert cli.main(["iri", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "pass --elevation-unit UNIT" in err and "elevation_unit=" not in err
+
+
 @pytest.mark.parametrize("argv, fragment", [
     (["iri", "{erd}", "--over", "100ft"], "--over must be X0:X1"),
     (["iri", "{missing}"], "No such file"),
     (["iri", "{erd}", "--segment", "2parsec"], "--segment: unknown unit"),
     (["iri", "{erd}", "--segment=-1ft"], "--segment must be > 0"),
+    (["iri", "{erd}", "--segment", "160"],
+     "--segment: '160' has no unit; give a length with its unit, e.g. --segment 160ft"),
+    (["iri", "{erd}", "--start", "10"], "--start: '10' has no unit"),
+    (["iri", "{erd}", "--over", "100:"], "--over: '100' has no unit"),
+    (["iri", "{erd}", "--continuous", "25"], "--continuous: '25' has no unit"),
+    (["iri", "{erd}", "--segment", "0.1mph"], "--segment: '0.1mph' is not a length"),
     (["iri", "{erd}", "--start", "99mi"], "start must be in"),
     (["iri", "{erd}", "--continuous-out", "x.csv"], "needs --continuous"),
     (["iri", "{bad}"], "line 2"),

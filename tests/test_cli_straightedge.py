@@ -69,6 +69,12 @@ def test_erd_tracks_round_trip(tmp_path, capsys):
     (["--tolerance=-1in"], "tolerance must be > 0"),
     (["--out", "x.csv"], "--out needs --grind"),
     (["--length", "1000ft"], "longer than the profile"),
+    # the unit rule: bare lengths are refused, naming the option, with an example
+    (["--length", "10"], "--length: '10' has no unit; give a length with its unit, e.g. "
+                         "--length 10ft"),
+    (["--tolerance", "0.125"], "--tolerance: '0.125' has no unit"),
+    (["--grind", "optimal", "--pass-depth", "0.25"], "--pass-depth: '0.25' has no unit"),
+    (["--station-unit", "Hz"], "--station-unit: '1Hz' is not a length"),
 ])
 def test_bad_input_exit_2(bumpy_csv, capsys, argv, message):
     assert main(["straightedge", str(bumpy_csv), *argv]) == 2

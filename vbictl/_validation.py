@@ -84,3 +84,33 @@ def choice(name: str, value, options) -> str:
     if value not in options:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}; got {value!r}")
     return value
+
+
+class ParameterError(ValueError):
+    """A :class:`ValueError` whose advice names parameters that callers name otherwise.
+
+    The library says ``pass resample=dx``; the command line must say ``--resample DX``.
+    ``text`` is the message with a ``{key}`` field where each parameter is named (literal
+    braces doubled, see :func:`literal`), ``names`` the library's wording of each;
+    :meth:`reworded` is the same error in other words, so the message is written once.
+
+    Examples
+    --------
+    >>> err = ParameterError("not uniform; pass {resample}", resample="resample=dx")
+    >>> str(err), str(err.reworded(resample="--resample DX"))
+    ('not uniform; pass resample=dx', 'not uniform; pass --resample DX')
+    """
+
+    def __init__(self, text: str, **names: str):
+        self.text, self.names = text, names
+        super().__init__(text.format(**names))
+
+    def reworded(self, **names: str) -> ParameterError:
+        """The same error with some parameters named otherwise (unknown keys are ignored)."""
+        known = {k: v for k, v in names.items() if k in self.names}
+        return ParameterError(self.text, **{**self.names, **known})
+
+
+def literal(text) -> str:
+    """``text`` safe inside a :class:`ParameterError` template (braces doubled)."""
+    return str(text).replace("{", "{{").replace("}", "}}")

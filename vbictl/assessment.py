@@ -54,6 +54,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _validation as check
+from ._validation import ParameterError, literal
 from .bridges import Bridge
 from .profiles import (
     Profile,
@@ -794,12 +795,12 @@ def _crossing_end(track: Profile, bridge: Bridge, vehicle_offsets, bridge_start:
                     f"leaves the span; the crossings end at its last station, "
                     f"{(end - bridge_start) / bridge.length:.2%} of the way across the span")
         return end, end
-    raise ValueError(
-        f"profile {track.name!r} has {have / ft:.2f} ft ({have:.4g} m) from the vehicle start "
-        f"but the crossing "
-        f"needs {need / ft:.2f} ft: approach {bridge_start / ft:g} ft + span "
-        f"{bridge.length / ft:g} ft; give a shorter approach (0 starts the vehicle at the "
-        f"bridge entry, for a profile of the span only) or a longer profile")
+    found = (f"profile {track.name!r} has {have / ft:.2f} ft ({have:.4g} m) from the vehicle "
+             f"start but the crossing needs {need / ft:.2f} ft: ")
+    raise ParameterError(
+        literal(found) + f"{{approach}} {bridge_start / ft:g} ft + span {bridge.length / ft:g} "
+        "ft; give a shorter {approach} (0 starts the vehicle at the bridge entry, for a "
+        "profile of the span only) or a longer profile", approach="approach (bridge_start)")
 
 
 def _stretch(q: Profile, x_end: float) -> Profile:

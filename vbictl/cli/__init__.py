@@ -3,7 +3,8 @@
 A sub-command module defines ``register(subparsers)``, which adds its parser
 and sets ``func`` to a function ``(args) -> int``. Bad input raises
 :class:`ValueError`, :class:`TypeError` or :class:`OSError`; :func:`main`
-turns those into a one-line message and exit code 2.
+turns those into a one-line message and exit code 2, naming options, not library keywords.
+Every sub-command follows one unit rule (:data:`vbictl.cli._common.UNIT_RULE`).
 """
 
 from __future__ import annotations
@@ -12,13 +13,17 @@ import argparse
 import importlib
 import sys
 
+from .._validation import ParameterError
+from ._common import OPTION_NAMES, UNIT_RULE
+
 # Sub-command modules, in the order they appear in ``vbictl --help``.
 _COMMANDS = ["demo", "profiles", "straightedge", "assess"]
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="vbictl", description="Vehicle-bridge interaction and road-profile analysis.")
+        prog="vbictl",
+        description=f"Vehicle-bridge interaction and road-profile analysis. {UNIT_RULE}")
     sub = parser.add_subparsers(dest="command", required=True)
     for name in _COMMANDS:
         importlib.import_module(f"vbictl.cli.{name}").register(sub)
@@ -31,6 +36,8 @@ def main(argv=None) -> int:
     try:
         return int(args.func(args) or 0)
     except (ValueError, TypeError, OSError) as exc:
+        if isinstance(exc, ParameterError):  # advice in options, not library keywords
+            exc = exc.reworded(**OPTION_NAMES)
         print(f"vbictl {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

@@ -1,4 +1,4 @@
-"""What the profile-reading sub-commands share: the file options and the reader."""
+"""What the sub-commands share: the unit rule, the file options and the reader."""
 
 from __future__ import annotations
 
@@ -6,6 +6,51 @@ from pathlib import Path
 
 from ..profiles.io import read_erd, read_profile_csv
 from ..units import parse_quantity
+
+#: The one rule for numbers on the command line, in ``vbictl --help`` and each
+#: sub-command's description; every option's help says which side of it the option is.
+UNIT_RULE = ("Units: every length, speed, mass, force, stiffness, frequency and time option "
+             "takes a number with its unit, e.g. 140ft, 0.125in, 45mph, 3Hz, 2000slinch, "
+             "587723lbf/in, 1ms; a bare number is an error (except 0, which is 0 in any "
+             "unit). Counts and ratios (--modes, --damping, --stiffness-factor, --target, "
+             "--seed) are plain numbers.")
+
+#: How the command line names the library parameters that errors advise on
+#: (:class:`vbictl._validation.ParameterError`): errors speak in options.
+OPTION_NAMES = {"resample": "--resample DX (e.g. --resample 0.25m)",
+                "elevation_unit": "--elevation-unit UNIT", "distance_unit": "--distance-unit UNIT",
+                "approach": "--approach"}
+
+
+def quantity(text, option: str, dimension: str, *, positive: bool = False):
+    """An option's value in SI by :data:`UNIT_RULE` (None when the option was not given).
+
+    Parameters
+    ----------
+    text : str or None
+        The option's text, e.g. ``"100ft"``.
+    option : str
+        The option, for errors, e.g. ``"--approach"``.
+    dimension : str
+        A key of :data:`vbictl.units.DIMENSIONS`, e.g. ``"length"``.
+    positive : bool
+        The value must be > 0.
+
+    Examples
+    --------
+    >>> round(quantity("100ft", "--approach", "length"), 4), quantity("0", "--approach", "length")
+    (30.48, 0.0)
+    >>> quantity("100", "--approach", "length")
+    Traceback (most recent call last):
+    ...
+    ValueError: --approach: '100' has no unit; give a length with its unit, e.g. --approach 100ft
+    """
+    if text is None:
+        return None
+    value = parse_quantity(text, name=option, dimension=dimension, require_unit=True)
+    if positive and not value > 0:
+        raise ValueError(f"{option} must be > 0, got {text!r}")
+    return value
 
 
 def add_profile_file_arguments(parser, *, out_note: str = "") -> None:
@@ -18,17 +63,17 @@ def add_profile_file_arguments(parser, *, out_note: str = "") -> None:
         Appended to the unit options' help (e.g. "; also used for --out").
     """
     parser.add_argument("--distance-unit", metavar="UNIT",
-                        help="distance unit of a CSV (default in) or override of the ERD "
-                             f"XUNITS{out_note}")
+                        help="distance unit of a CSV's first column, a unit name such as in, "
+                             f"ft or m (default in), or override of the ERD XUNITS{out_note}")
     parser.add_argument("--elevation-unit", metavar="UNIT",
-                        help="elevation unit of a CSV (default in) or override of the ERD "
-                             f"UNITSNAM{out_note}")
+                        help="elevation unit of a CSV's second column, a unit name such as in "
+                             f"or mm (default in), or override of the ERD UNITSNAM{out_note}")
     parser.add_argument("--delimiter", default="auto",
                         help="CSV field separator: 'auto' (comma if the first line has one, "
                              "else whitespace), ',' or 'space'")
     parser.add_argument("--resample", metavar="DX",
-                        help="resample a CSV with non-uniform stations to this spacing, "
-                             "e.g. 1in (never done implicitly)")
+                        help="resample a CSV with non-uniform stations to this spacing, with a "
+                             "unit, e.g. 1in or 0.25m (never done implicitly)")
 
 
 def read_profile_file(path, args) -> list:
@@ -44,7 +89,7 @@ def read_profile_file(path, args) -> list:
             raise ValueError("--resample applies to CSV files only")
         return read_erd(path, elevation_unit=args.elevation_unit,
                         distance_unit=args.distance_unit)
-    dx = parse_quantity(resample, name="--resample", default_unit="m") if resample else None
+    dx = quantity(resample, "--resample", "length", positive=True) if resample else None
     choice = getattr(args, "delimiter", "auto")
     delimiter = {"space": None}.get(choice, choice)
     if choice == "auto":
@@ -58,20 +103,20 @@ def read_profile_file(path, args) -> list:
 def add_machine_arguments(parser) -> None:
     """The grinding machine's options (:class:`vbictl.GrindingMachine`)."""
     parser.add_argument("--wheelbase", default="12ft", metavar="L",
-                        help="grinding machine's bogie wheelbase (default 12ft, the least "
-                             "Maryland SHA 509 allows)")
+                        help="grinding machine's bogie wheelbase, with a unit (default 12ft, "
+                             "the least Maryland SHA 509 allows)")
     parser.add_argument("--pass-depth", default="0.25in", metavar="D",
-                        help="largest depth the machine cuts in one pass (default 0.25in)")
+                        help="largest depth the machine cuts in one pass, with a unit (default "
+                             "0.25in)")
     parser.add_argument("--max-depth", metavar="D",
-                        help="largest total depth of cut, e.g. 0.5in (default no limit)")
+                        help="largest total depth of cut, with a unit, e.g. 0.5in (default no "
+                             "limit)")
 
 
 def machine_from_args(args):
     """The :class:`vbictl.GrindingMachine` of :func:`add_machine_arguments`' options."""
     from ..profiles.grinding import GrindingMachine
 
-    return GrindingMachine(
-        wheelbase=parse_quantity(args.wheelbase, name="--wheelbase", default_unit="ft"),
-        depth_per_pass=parse_quantity(args.pass_depth, name="--pass-depth", default_unit="in"),
-        max_depth=(parse_quantity(args.max_depth, name="--max-depth", default_unit="in")
-                   if args.max_depth else None))
+    return GrindingMachine(wheelbase=quantity(args.wheelbase, "--wheelbase", "length"),
+                           depth_per_pass=quantity(args.pass_depth, "--pass-depth", "length"),
+                           max_depth=quantity(args.max_depth, "--max-depth", "length"))

@@ -16,11 +16,13 @@ from ..assessment import assess, builtin_vehicles, read_vehicles_csv
 from ..bridges import SimplySupportedBeam
 from ..profiles import iso8608_profile
 from ..simulate import LiftOffWarning
-from ..units import ft, inch, parse_quantity
+from ..units import ft, inch
 from ._common import (
+    UNIT_RULE,
     add_machine_arguments,
     add_profile_file_arguments,
     machine_from_args,
+    quantity,
     read_profile_file,
 )
 
@@ -52,9 +54,8 @@ def register(subparsers) -> None:
                     "critical wavelengths as a diagnostic). The vehicle "
                     "starts at the profile's first station (or --start); the bridge starts "
                     "--approach after it. Prints a summary and writes a report folder "
-                    "(report.html, summary.json, crossings.csv, figures). Quantities take "
-                    "units: 140ft, 3Hz, 2000slinch; 34.5908e12 is SI unless a unit is given. "
-                    "Exit status 2 on bad input.")
+                    "(report.html, summary.json, crossings.csv, figures). Exit status 2 on bad "
+                    "input. " + UNIT_RULE)
     p.add_argument("profile", nargs="?", metavar="PROFILE",
                    help="profile file: .erd (UMTRI ERD) or CSV (distance, elevation)")
     p.add_argument("--example", action="store_true",
@@ -67,19 +68,27 @@ def register(subparsers) -> None:
                              "--frequency with --mass or --mass-per-length; --frequency with "
                              "--midspan-stiffness)")
     b.add_argument("--span", metavar="L[,L...]",
-                   help="span length(s), e.g. 140ft or 140ft,140ft (continuous)")
-    b.add_argument("--EI", metavar="EI", help="flexural rigidity, e.g. 34.5908e12 (N m^2)")
-    b.add_argument("--mass", metavar="M", help="total bridge mass, e.g. 2000slinch")
-    b.add_argument("--mass-per-length", metavar="MBAR", help="mass per length (kg/m)")
-    b.add_argument("--frequency", metavar="F", help="first bending frequency, e.g. 3Hz")
+                   help="span length(s), each with a unit, e.g. 140ft or 140ft,140ft "
+                        "(continuous)")
+    b.add_argument("--EI", metavar="EI",
+                   help="flexural rigidity, with a unit, e.g. '34.5908e12 lbf*in^2' (quote "
+                        "it for the shell) or 9.927e10Nm2")
+    b.add_argument("--mass", metavar="M", help="total bridge mass, with a unit, e.g. 2000slinch")
+    b.add_argument("--mass-per-length", metavar="MBAR",
+                   help="mass per length, with a unit, e.g. 8200kg/m or 1.19slinch/in")
+    b.add_argument("--frequency", metavar="F",
+                   help="first bending frequency, with a unit, e.g. 3Hz")
     b.add_argument("--midspan-stiffness", metavar="K",
-                   help="measured midspan point stiffness, e.g. 587723lbf/in")
+                   help="measured midspan point stiffness, with a unit, e.g. 587723lbf/in")
     b.add_argument("--calibration", choices=("beam", "mode"), default="beam",
                    help="equivalent-beam calibration with --midspan-stiffness (default beam)")
     b.add_argument("--stiffness-factor", type=float, default=1.0,
-                   help="multiplies --midspan-stiffness (the notes' 1.04, 1.12, 4.07...)")
-    b.add_argument("--damping", type=float, default=0.0, help="modal damping ratio (default 0)")
-    b.add_argument("--modes", type=int, help="number of modes (default 1 per span)")
+                   help="multiplies --midspan-stiffness, a plain number (the notes' 1.04, "
+                        "1.12, 4.07...)")
+    b.add_argument("--damping", type=float, default=0.0,
+                   help="modal damping ratio, a plain number (default 0)")
+    b.add_argument("--modes", type=int,
+                   help="number of modes, a plain integer (default 1 per span)")
     v = p.add_argument_group("vehicles and speeds")
     v.add_argument("--vehicle", action="append", metavar="NAME",
                    help=f"built-in vehicle, repeatable: {names} (default test-truck and "
@@ -88,29 +97,33 @@ def register(subparsers) -> None:
                    help="vehicle table: name, mass, frequency or stiffness, damping_ratio or "
                         "damping, optional type; units in the header, e.g. 'mass [slinch]'")
     v.add_argument("--speeds", default="30mph:70mph:5mph",
-                   help="START:STOP:STEP (inclusive) or a comma list; default 30mph:70mph:5mph, "
-                        "mph when no unit")
-    v.add_argument("--approach", default="100ft",
-                   help="approach length from the vehicle start to the bridge "
+                   help="START:STOP:STEP (inclusive) or a comma list, each with a unit, e.g. "
+                        "40mph,55mph (default 30mph:70mph:5mph)")
+    v.add_argument("--approach", default="100ft", metavar="LENGTH",
+                   help="approach length from the vehicle start to the bridge, with a unit "
                         "(default the notes' 100ft; 0 for a profile of the span only)")
     v.add_argument("--start", metavar="STATION",
-                   help="profile station where the vehicle starts, for a bridge inside a longer "
-                        "profile, e.g. 2000ft (default the first station)")
+                   help="profile station where the vehicle starts, with a unit, for a bridge "
+                        "inside a longer profile, e.g. 2000ft (default the first station)")
     a = p.add_argument_group("analysis")
     a.add_argument("--static", choices=("model", "beam"), default="model",
                    help="DAF static reference of the headline DAF and IM (both are reported)")
     a.add_argument("--window", choices=("full", "notes"), default="full",
                    help="DAF over the whole crossing, or the notes' entry to 0.55 L")
-    a.add_argument("--segment-length", default="0.1mi", help="IRI segment length (default 0.1mi)")
-    a.add_argument("--ciri-base", default="25ft", help="continuous IRI base length (default 25ft)")
-    a.add_argument("--dt", metavar="SECONDS", help="largest time step (default automatic)")
+    a.add_argument("--segment-length", default="0.1mi",
+                   help="IRI segment length, with a unit (default 0.1mi)")
+    a.add_argument("--ciri-base", default="25ft",
+                   help="continuous IRI base length, with a unit (default 25ft)")
+    a.add_argument("--dt", metavar="DT",
+                   help="largest time step, with a unit, e.g. 1ms (default automatic)")
     r = p.add_argument_group("remedies (grinding a machine can cut)")
     r.add_argument("--no-remedies", action="store_true", help="skip the remedies")
     r.add_argument("--no-bridge-grinding", action="store_true",
                    help="skip the bridge-aware grinds (the least grinding that brings every "
                         "DAF under --target), the slowest remedies")
     r.add_argument("--target", default="1.33", metavar="DAF",
-                   help="the DAF the remedies aim under (default 1.33 = 1 + AASHTO's 33 %%)")
+                   help="the DAF the remedies aim under, a plain number (default 1.33 = 1 + "
+                        "AASHTO's 33 %%)")
     add_machine_arguments(r)
     p.add_argument("--units", choices=("US", "SI"), default="US",
                    help="units of the report, figures and CSV files (default US: ft, in, mph, "
@@ -123,25 +136,30 @@ def register(subparsers) -> None:
 def parse_speeds(text: str) -> np.ndarray:
     """``"30mph:70mph:5mph"`` (inclusive) or ``"40mph,55mph"`` -> speeds in m/s.
 
+    Each speed carries its unit (the command line's rule).
+
     Examples
     --------
     >>> from vbictl.units import mph
-    >>> (parse_speeds("30:70:20") / mph).round(6).tolist()
+    >>> (parse_speeds("30mph:70mph:20mph") / mph).round(6).tolist()
     [30.0, 50.0, 70.0]
     >>> (parse_speeds("720in/s") / mph).round(2).tolist()
     [40.91]
+    >>> parse_speeds("30:70:20")
+    Traceback (most recent call last):
+    ...
+    ValueError: --speeds: '30' has no unit; give a speed with its unit, e.g. --speeds 30mph
     """
     if ":" in text:
         parts = text.split(":")
         if len(parts) != 3:
             raise ValueError(f"--speeds: expected START:STOP:STEP, got {text!r}")
-        lo, hi, step = (parse_quantity(t, name="--speeds", default_unit="mph") for t in parts)
+        lo, hi, step = (quantity(t, "--speeds", "speed") for t in parts)
         if step <= 0 or hi < lo:
             raise ValueError(f"--speeds: need STOP >= START and STEP > 0, got {text!r}")
         count = int(np.floor((hi - lo) / step + 1e-9)) + 1
         return lo + step * np.arange(count)
-    return np.array([parse_quantity(t, name="--speeds", default_unit="mph")
-                     for t in text.split(",") if t.strip()])
+    return np.array([quantity(t, "--speeds", "speed") for t in text.split(",") if t.strip()])
 
 
 def _profiles(args) -> list:
@@ -167,10 +185,6 @@ def _profiles(args) -> list:
                      f"nor an index 1 to {len(tracks)}")
 
 
-def _q(text, name, unit=""):
-    return None if text is None else parse_quantity(text, name=name, default_unit=unit)
-
-
 def _bridge(args):
     given = [args.span, args.EI, args.mass, args.mass_per_length, args.frequency,
              args.midspan_stiffness, args.modes]
@@ -178,10 +192,12 @@ def _bridge(args):
         return examples.notes_bridge_140ft(damping_ratio=args.damping)
     if args.span is None:
         raise ValueError("--span is required (e.g. --span 140ft)")
-    spans = [parse_quantity(s, name="--span", default_unit="m") for s in args.span.split(",")]
-    EI, f = _q(args.EI, "--EI"), _q(args.frequency, "--frequency")
-    mass, mbar = _q(args.mass, "--mass"), _q(args.mass_per_length, "--mass-per-length")
-    k = _q(args.midspan_stiffness, "--midspan-stiffness")
+    spans = [quantity(s, "--span", "length", positive=True) for s in args.span.split(",")]
+    EI = quantity(args.EI, "--EI", "flexural rigidity", positive=True)
+    f = quantity(args.frequency, "--frequency", "frequency", positive=True)
+    mass = quantity(args.mass, "--mass", "mass", positive=True)
+    mbar = quantity(args.mass_per_length, "--mass-per-length", "mass per length", positive=True)
+    k = quantity(args.midspan_stiffness, "--midspan-stiffness", "stiffness", positive=True)
     if mass is not None and mbar is not None:
         raise ValueError("give --mass or --mass-per-length, not both")
     total = sum(spans)
@@ -253,7 +269,7 @@ def run(args) -> int:
     bridge = _bridge(args)
     fleet = _vehicles(args)
     speeds = parse_speeds(args.speeds)
-    approach = parse_quantity(args.approach, name="--approach", default_unit="m")
+    approach = quantity(args.approach, "--approach", "length")
     if approach < 0:
         raise ValueError(f"--approach must be >= 0 (0: the vehicle starts at the bridge entry), "
                          f"got {args.approach!r}")
@@ -262,15 +278,15 @@ def run(args) -> int:
         warnings.simplefilter("ignore", LiftOffWarning)
         result = assess(profiles, bridge, fleet, speeds, bridge_start=approach,
                         static=args.static, window=None if args.window == "full" else "notes",
-                        segment_length=parse_quantity(args.segment_length,
-                                                      name="--segment-length", default_unit="m"),
-                        continuous_iri_base=parse_quantity(args.ciri_base, name="--ciri-base",
-                                                           default_unit="m"),
+                        segment_length=quantity(args.segment_length, "--segment-length",
+                                                "length", positive=True),
+                        continuous_iri_base=quantity(args.ciri_base, "--ciri-base", "length",
+                                                     positive=True),
                         remedies=not args.no_remedies,
                         bridge_grinding=not args.no_bridge_grinding,
                         target=_target(args.target), machine=machine_from_args(args),
-                        dt=_q(args.dt, "--dt", "s"),
-                        vehicle_start=_q(args.start, "--start", "m"),
+                        dt=quantity(args.dt, "--dt", "time", positive=True),
+                        vehicle_start=quantity(args.start, "--start", "length"),
                         show_progress=None)
     print(result.summary())
     paths = result.write_report(Path(args.out), units=args.units)

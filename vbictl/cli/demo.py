@@ -9,7 +9,8 @@ import numpy as np
 from .. import examples
 from ..profiles import iso8608_profile
 from ..simulate import crossing_response
-from ..units import ft, inch, lbf, mph, parse_quantity
+from ..units import ft, inch, lbf, mph
+from ._common import UNIT_RULE, quantity
 
 
 def register(subparsers) -> None:
@@ -17,17 +18,20 @@ def register(subparsers) -> None:
         "demo", help="a crossing of the notes' 140 ft bridge by the notes' test truck",
         description="The study notes' 140 ft bridge (3 Hz, 2000 slinch) crossed by the test "
                     "truck (200 slinch, 3.2 Hz, 20 % damping) at 720 in/s over a seeded ISO 8608 "
-                    "profile with a 100 ft approach: prints a summary and writes a figure.")
+                    "profile with a 100 ft approach: prints a summary and writes a figure. "
+                    + UNIT_RULE)
     p.add_argument("--out", default="vbictl-demo",
                    help="folder for the figure (default %(default)s)")
     p.add_argument("--road-class", default="B", help="ISO 8608 class A-H (default %(default)s)")
-    p.add_argument("--speed", default="720in/s", help="vehicle speed (default %(default)s)")
-    p.add_argument("--seed", type=int, default=2024, help="random seed of the profile")
+    p.add_argument("--speed", default="720in/s",
+                   help="vehicle speed, with a unit, e.g. 45mph (default %(default)s)")
+    p.add_argument("--seed", type=int, default=2024,
+                   help="random seed of the profile, a plain integer (default %(default)s)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    speed = parse_quantity(args.speed, name="--speed", default_unit="m/s")
+    speed = quantity(args.speed, "--speed", "speed", positive=True)
     bridge = examples.notes_bridge_140ft()
     truck = examples.notes_test_truck()
     approach = examples.NOTES_APPROACH

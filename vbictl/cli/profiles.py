@@ -11,8 +11,8 @@ import argparse
 import numpy as np
 
 from ..profiles.roughness import IRI_INIT_OPTIONS, continuous_iri, iri, mri
-from ..units import ft, parse_quantity
-from ._common import add_profile_file_arguments, read_profile_file
+from ..units import ft
+from ._common import UNIT_RULE, add_profile_file_arguments, quantity, read_profile_file
 
 
 def register(subparsers) -> None:
@@ -31,20 +31,21 @@ def register(subparsers) -> None:
         "iri", help="IRI report (per track, MRI, segments) of an ERD or CSV profile file",
         description="IRI (ASTM E1926) of every track of FILE: overall, per fixed-length segment "
                     "and as continuous IRI. Files ending in .erd are read as UMTRI ERD, others "
-                    "as two-column CSV (distance, elevation). Quantities take units: 0.1mi, "
-                    "25ft, 100m.")
+                    "as two-column CSV (distance, elevation). " + UNIT_RULE)
     p.add_argument("file", help="profile file (.erd or CSV)")
-    p.add_argument("--segment", metavar="LENGTH", help="report segments of this length, e.g. 0.1mi")
+    p.add_argument("--segment", metavar="LENGTH",
+                   help="report segments of this length, with a unit, e.g. 0.1mi")
     p.add_argument("--continuous", metavar="LENGTH",
-                   help="continuous IRI over this base length, e.g. 25ft")
+                   help="continuous IRI over this base length, with a unit, e.g. 25ft")
     p.add_argument("--continuous-out", metavar="CSV",
                    help="write the continuous IRI of every track to this CSV file")
     p.add_argument("--unit", choices=["m/km", "in/mi"], default="m/km", help="IRI unit")
     p.add_argument("--start", metavar="STATION",
-                   help="station where the simulation starts (default: the first sample)")
+                   help="station where the simulation starts, with a unit, e.g. 100ft "
+                        "(default: the first sample)")
     p.add_argument("--over", metavar="X0:X1",
-                   help="count only stations X0 to X1 (X1 may be left out: the end), the "
-                        "simulation still starting at --start, e.g. 100ft:")
+                   help="count only stations X0 to X1, each with a unit (X1 may be left out: "
+                        "the end), the simulation still starting at --start, e.g. 100ft:")
     p.add_argument("--init", choices=IRI_INIT_OPTIONS, default="e1926",
                    help="initialisation of the quarter car (default e1926)")
     p.add_argument("--no-moving-average", action="store_true",
@@ -83,18 +84,14 @@ def run(args: argparse.Namespace) -> int:
     options = {"init": args.init, "moving_average": not args.no_moving_average,
                "unit": args.unit}
     if args.start is not None:
-        options["start"] = parse_quantity(args.start, name="--start", default_unit="m")
+        options["start"] = quantity(args.start, "--start", "length")
     if args.over is not None:
         lo, sep, hi = args.over.partition(":")
         if not sep:
             raise ValueError(f"--over must be X0:X1 or X0: (e.g. 100ft:), got {args.over!r}")
-        options["over"] = (parse_quantity(lo, name="--over", default_unit="m"),
-                           parse_quantity(hi, name="--over", default_unit="m") if hi.strip()
-                           else tracks[0].end)
-    segment = parse_quantity(args.segment, name="--segment", default_unit="m") \
-        if args.segment else None
-    if segment is not None and segment <= 0:
-        raise ValueError(f"--segment must be > 0, got {args.segment!r}")
+        options["over"] = (quantity(lo, "--over", "length"),
+                           quantity(hi, "--over", "length") if hi.strip() else tracks[0].end)
+    segment = quantity(args.segment, "--segment", "length", positive=True)
     # stations in feet for a US customary report, metres otherwise
     sunit, sscale = ("ft", ft) if args.unit == "in/mi" else ("m", 1.0)
     names = [t.name or f"track {i + 1}" for i, t in enumerate(tracks)]
@@ -132,7 +129,7 @@ def run(args: argparse.Namespace) -> int:
               f"({results[0].describe_segments(sscale, sunit)})")
 
     if args.continuous:
-        base_length = parse_quantity(args.continuous, name="--continuous", default_unit="m")
+        base_length = quantity(args.continuous, "--continuous", "length", positive=True)
         cont = {k: v for k, v in options.items() if k != "over"}
         frames = [continuous_iri(t, base_length, **cont) for t in tracks]
         print()

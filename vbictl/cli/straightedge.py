@@ -13,9 +13,11 @@ from ..profiles.io import write_erd, write_profile_csv
 from ..profiles.straightedge import KINDS, check_straightedge
 from ..units import inch, parse_quantity
 from ._common import (
+    UNIT_RULE,
     add_machine_arguments,
     add_profile_file_arguments,
     machine_from_args,
+    quantity,
     read_profile_file,
 )
 
@@ -37,13 +39,13 @@ def register(subparsers) -> None:
         description="Straightedge deviations of every track of FILE against a tolerance, with "
                     "the station ranges out of tolerance; optionally the grinding that meets "
                     "the criterion. Files ending in .erd are read as UMTRI ERD, others as "
-                    "two-column CSV (distance, elevation). Quantities take units: 10ft, "
-                    "0.125in, 3m. Exit status: 0 when every track passes (or with --grind), "
-                    "1 when one fails, 2 on bad input.")
+                    "two-column CSV (distance, elevation). Exit status: 0 when every track "
+                    "passes (or with --grind), 1 when one fails, 2 on bad input. " + UNIT_RULE)
     p.add_argument("file", help="profile file (.erd or CSV)")
-    p.add_argument("--length", default="10ft", help="straightedge length (default 10ft)")
+    p.add_argument("--length", default="10ft",
+                   help="straightedge length, with a unit (default 10ft)")
     p.add_argument("--tolerance", default="0.125in",
-                   help="allowed deviation (default 0.125in)")
+                   help="allowed deviation, with a unit (default 0.125in)")
     p.add_argument("--kind", choices=KINDS, default="rolling",
                    help="straightedge definition (default rolling)")
     p.add_argument("--grind", choices=GRIND_METHODS,
@@ -56,7 +58,8 @@ def register(subparsers) -> None:
                    help="write the ground profile(s) here (.erd, or CSV for one track)")
     add_profile_file_arguments(p, out_note="; also used for --out")
     p.add_argument("--station-unit", default="ft", metavar="UNIT",
-                   help="unit of the stations printed (default ft)")
+                   help="unit of the stations printed, a length unit name such as ft or m "
+                        "(default ft)")
     p.set_defaults(func=run)
 
 
@@ -74,9 +77,9 @@ def _write(path: Path, profiles: list, args) -> None:
 
 def run(args) -> int:
     """Print the report; returns 0 when every track passes (or was ground), 1 otherwise."""
-    length = parse_quantity(args.length, name="--length", default_unit="ft")
-    tolerance = parse_quantity(args.tolerance, name="--tolerance", default_unit="in")
-    station = parse_quantity("1" + args.station_unit, name="--station-unit")
+    length = quantity(args.length, "--length", "length", positive=True)
+    tolerance = quantity(args.tolerance, "--tolerance", "length", positive=True)
+    station = parse_quantity("1" + args.station_unit, name="--station-unit", dimension="length")
     machine = machine_from_args(args)
     if args.out and not args.grind:
         raise ValueError("--out needs --grind (it writes the ground profile)")

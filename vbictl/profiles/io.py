@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import units
+from .._validation import ParameterError, literal
 from .profile import STATION_TOLERANCE, Profile, first_nonuniform
 
 __all__ = ["read_erd", "read_profile_csv", "write_erd", "write_profile_csv"]
@@ -66,12 +67,17 @@ def length_unit(name: str, *, what: str = "unit") -> float:
     return LENGTH_UNITS[key]
 
 
-class _FileError(ValueError):
-    """A :class:`ValueError` whose message starts with the file and line."""
+class _FileError(ParameterError):
+    """A :class:`ValueError` whose message starts with the file and line.
 
-    def __init__(self, path, line, message):
+    With ``names``, ``message`` is a :class:`ParameterError` template whose advice names
+    parameters (the command line re-words them as its options).
+    """
+
+    def __init__(self, path, line, message, **names):
         where = f"{path}, line {line}" if line else f"{path}"
-        super().__init__(f"{where}: {message}")
+        super().__init__(literal(where) + ": " + (message if names else literal(message)),
+                         **names)
 
 
 def _read_lines(path) -> list[str]:
@@ -201,14 +207,16 @@ def read_erd(path, *, elevation_unit=None, distance_unit=None) -> list[Profile]:
         for i, u in enumerate(unit_fields):
             if not u:
                 raise _FileError(path, line_of.get("UNITSNAM"),
-                                 f"no unit for channel {i + 1} (UNITSNAM); pass elevation_unit=")
+                                 f"no unit for channel {i + 1} (UNITSNAM); pass "
+                                 "{elevation_unit}", elevation_unit="elevation_unit=")
             try:
                 zscale.append(length_unit(u, what=f"UNITSNAM channel {i + 1}"))
             except ValueError as exc:
                 raise _FileError(path, line_of["UNITSNAM"], str(exc)) from None
     xunit = distance_unit if distance_unit is not None else header.get("XUNITS", "")
     if not xunit:
-        raise _FileError(path, None, "no XUNITS in the header for DX; pass distance_unit=")
+        raise _FileError(path, None, "no XUNITS in the header for DX; pass {distance_unit}",
+                         distance_unit="distance_unit=")
     try:
         dx = dx_file * length_unit(xunit, what="XUNITS")
     except ValueError as exc:
@@ -389,10 +397,10 @@ def read_profile_csv(path, distance_unit: str = "in", elevation_unit: str = "in"
         bad = first_nonuniform(x, tolerance)
         if bad is not None:
             i, spacing, dx = bad
-            raise _FileError(path, line_no[i],
-                             f"stations are not uniform: spacing {spacing / du:.6g} "
-                             f"{distance_unit} here, typical spacing {dx / du:.6g} {distance_unit} "
-                             f"(data row {i}); pass resample=dx to interpolate")
+            found = (f"stations are not uniform: spacing {spacing / du:.6g} {distance_unit} "
+                     f"here, typical spacing {dx / du:.6g} {distance_unit} (data row {i})")
+            raise _FileError(path, line_no[i], literal(found) + "; pass {resample} to "
+                             "interpolate", resample="resample=dx")
     return Profile.from_samples(x, z, resample=resample, name=label, metadata=meta,
                                 tolerance=tolerance)
 
