@@ -27,3 +27,18 @@ def test_notebook_executes(path, tmp_path, monkeypatch):
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
               if o.get("output_type") == "error"]
     assert not errors
+
+
+def test_a_newcomer_can_open_them():
+    """The README and the gallery say the same two things: the extra to install, and how
+    to open a py:percent notebook; the extra holds what those need."""
+    import tomllib
+
+    root = Path(__file__).resolve().parents[1]
+    extra = tomllib.loads((root / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]["notebooks"]
+    assert {r.split(">")[0] for r in extra} >= {"jupyterlab", "jupytext", "ipykernel"}
+    for page in (root / "README.md", root / "docs" / "examples" / "index.md"):
+        text = page.read_text(encoding="utf-8")
+        assert 'python -m pip install -e ".[notebooks]"' in text, page
+        assert "jupyter lab notebooks/" in text and "jupytext --to notebook notebooks/" in text
