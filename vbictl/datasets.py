@@ -85,7 +85,7 @@ class _Source:
     sha256: str
 
 
-#: How each folder's files are read (DESIGN.md's data README): reader, units, delimiter.
+#: How each folder's files are read (shared/data/README.md): reader, units, delimiter.
 _FORMATS = {
     "erd": {"reader": "erd"},
     "i76": {"reader": "csv", "units": ("in", "in"), "delimiter": ","},
