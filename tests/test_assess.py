@@ -254,6 +254,11 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
     (["--example", "--speeds", "30ft:70ft:5ft"], "--speeds: '30ft' is not a speed"),
     (["--example", "--track", "left"], "ERD"),
     (["--example", "--target", "0.9"], "--target"),
+    # issue 17: these were tracebacks (MemoryError) or argparse's words
+    (["--example", "--speeds", "30mph:70mph:1e-9mph"], "at most 10000"),
+    (["--example", "--segment-length", "1e-9ft"], "at least the profile's spacing"),
+    (["--example", "--span", "140ft", "--frequency", "-3Hz", "--mass", "1e5kg"],
+     "--frequency must be > 0"),
     (["--example", "--target", "fast"], "--target"),
     (["--example", "--wheelbase=-3ft"], "wheelbase"),
 ])
@@ -263,6 +268,12 @@ def test_bad_input_exits_2_with_one_line(argv, words, tmp_path, capsys):
     lines = err.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("vbictl assess: error:")
     assert words in lines[0]
+
+
+def test_empty_out_is_refused(capsys):
+    # issue 17: --out '' wrote the report into the working folder
+    rc, _, err = _run(["assess", "--example", "--out", ""], capsys)
+    assert rc == 2 and "--out must name" in err
 
 
 def test_a_profile_too_short_for_the_approach_names_the_option(tmp_path, capsys):

@@ -128,6 +128,7 @@ def test_erd_without_units_names_the_options(tmp_path, capsys):
     (["iri", "{erd}", "--start", "99mi"], "start must be in"),
     (["iri", "{erd}", "--continuous-out", "x.csv"], "needs --continuous"),
     (["iri", "{bad}"], "line 2"),
+    (["iri", "{erd}", "--segment", "1e-6in"], "at least the profile's spacing"),
 ])
 def test_errors_are_one_line_exit_2(two_tracks, tmp_path, capsys, argv, fragment):
     bad = tmp_path / "bad.csv"

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from .._validation import ParameterError
@@ -20,6 +21,12 @@ from ._common import OPTION_NAMES, UNIT_RULE
 _COMMANDS = ["demo", "profiles", "straightedge", "assess"]
 
 
+#: A value that starts with a minus and a digit is a (negative) value, not an option:
+#: ``--frequency -3Hz`` then reaches the option's own check ("must be > 0") instead of
+#: argparse's "expected one argument" (its default takes only bare numbers for values).
+_NEGATIVE = re.compile(r"^-\.?\d")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="vbictl",
@@ -27,6 +34,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     for name in _COMMANDS:
         importlib.import_module(f"vbictl.cli.{name}").register(sub)
+    for p in [parser, *sub.choices.values()]:
+        p._negative_number_matcher = _NEGATIVE
     return parser
 
 

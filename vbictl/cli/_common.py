@@ -19,7 +19,7 @@ UNIT_RULE = ("Units: every length, speed, mass, force, stiffness, frequency and 
 #: (:class:`vbictl._validation.ParameterError`): errors speak in options.
 OPTION_NAMES = {"resample": "--resample DX (e.g. --resample 0.25m)",
                 "elevation_unit": "--elevation-unit UNIT", "distance_unit": "--distance-unit UNIT",
-                "approach": "--approach"}
+                "approach": "--approach", "segment_length": "the segment length option"}
 
 
 def quantity(text, option: str, dimension: str, *, positive: bool = False):
@@ -120,3 +120,11 @@ def machine_from_args(args):
     return GrindingMachine(wheelbase=quantity(args.wheelbase, "--wheelbase", "length"),
                            depth_per_pass=quantity(args.pass_depth, "--pass-depth", "length"),
                            max_depth=quantity(args.max_depth, "--max-depth", "length"))
+
+
+def out_folder(text: str) -> str:
+    """An ``--out`` value that names something (an empty one would write into the current
+    folder)."""
+    if not str(text).strip():
+        raise ValueError(f"--out must name a folder or file, got {text!r}")
+    return text

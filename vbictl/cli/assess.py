@@ -22,6 +22,7 @@ from ._common import (
     add_machine_arguments,
     add_profile_file_arguments,
     machine_from_args,
+    out_folder,
     quantity,
     read_profile_file,
 )
@@ -133,6 +134,10 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+#: The most speeds ``--speeds`` may ask for.
+MAX_SPEEDS = 10_000
+
+
 def parse_speeds(text: str) -> np.ndarray:
     """``"30mph:70mph:5mph"`` (inclusive) or ``"40mph,55mph"`` -> speeds in m/s.
 
@@ -157,8 +162,11 @@ def parse_speeds(text: str) -> np.ndarray:
         lo, hi, step = (quantity(t, "--speeds", "speed") for t in parts)
         if step <= 0 or hi < lo:
             raise ValueError(f"--speeds: need STOP >= START and STEP > 0, got {text!r}")
-        count = int(np.floor((hi - lo) / step + 1e-9)) + 1
-        return lo + step * np.arange(count)
+        count = np.floor((hi - lo) / step + 1e-9) + 1
+        if count > MAX_SPEEDS:  # a unit slip (1e-9mph) would ask for 4e10 crossings
+            raise ValueError(f"--speeds: {text!r} makes {count:.3g} speeds; at most "
+                             f"{MAX_SPEEDS} are allowed (a larger STEP?)")
+        return lo + step * np.arange(int(count))
     return np.array([quantity(t, "--speeds", "speed") for t in text.split(",") if t.strip()])
 
 
@@ -265,6 +273,7 @@ def _target(text: str) -> float:
 
 
 def run(args) -> int:
+    out_folder(args.out)
     profiles = _profiles(args)
     bridge = _bridge(args)
     fleet = _vehicles(args)

@@ -10,7 +10,7 @@ from .. import examples
 from ..profiles import iso8608_profile
 from ..simulate import crossing_response
 from ..units import ft, inch, lbf, mph
-from ._common import UNIT_RULE, quantity
+from ._common import UNIT_RULE, out_folder, quantity
 
 
 def register(subparsers) -> None:
@@ -31,6 +31,9 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    out_folder(args.out)
+    if args.seed < 0:  # numpy's own words would not name the option
+        raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")
     speed = quantity(args.speed, "--speed", "speed", positive=True)
     bridge = examples.notes_bridge_140ft()
     truck = examples.notes_test_truck()

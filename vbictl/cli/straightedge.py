@@ -17,6 +17,7 @@ from ._common import (
     add_machine_arguments,
     add_profile_file_arguments,
     machine_from_args,
+    out_folder,
     quantity,
     read_profile_file,
 )
@@ -77,6 +78,8 @@ def _write(path: Path, profiles: list, args) -> None:
 
 def run(args) -> int:
     """Print the report; returns 0 when every track passes (or was ground), 1 otherwise."""
+    if args.out is not None:
+        out_folder(args.out)
     length = quantity(args.length, "--length", "length", positive=True)
     tolerance = quantity(args.tolerance, "--tolerance", "length", positive=True)
     station = parse_quantity("1" + args.station_unit, name="--station-unit", dimension="length")

@@ -554,6 +554,11 @@ def _segments(run: _Run, steps: _Steps, lo, hi, origin, limit, segment_length):
         seg_len = None
     else:
         seg_len = check.positive("segment_length", segment_length)
+        if seg_len < dx * (1 - 1e-9):  # a segment shorter than one interval counts nothing
+            raise check.ParameterError(
+                f"{{segment_length}} must be at least the profile's spacing, {dx:g} m "
+                f"(a segment shorter than one interval holds no IRI); got {seg_len:g} m",
+                segment_length="segment_length")
         n_seg = int(np.ceil((steps.at(hi - 1) + 0.5 * dx - origin) / seg_len + 1e-9))
         edges = origin + seg_len * np.arange(1, n_seg)
         # first step whose midpoint x_i + dx/2 reaches each edge
