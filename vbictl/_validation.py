@@ -13,10 +13,14 @@ import numpy as np
 
 def _as_float(name: str, value) -> float:
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
-        if isinstance(value, np.ndarray) and value.ndim == 0:
-            return float(value)
+        if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+            return _as_float(name, value.item())
         raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an int beyond any float, 10**400
+        raise ValueError(f"{name} must be finite, got an integer of {len(str(value))} "
+                         "digits") from None
     if not np.isfinite(value):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return value
@@ -67,6 +71,8 @@ def finite_array(name: str, value, *, ndim: int | None = None, min_size: int = 0
 
     Complex values, strings (even numeric ones) and booleans are refused, not cast.
     """
+    if value is None:
+        raise TypeError(f"{name} must be an array of real numbers, got None")
     raw = np.asarray(value)
     if raw.dtype.kind not in "iuf":
         kinds = {"c": "complex numbers", "U": "strings", "S": "strings", "b": "booleans",

@@ -634,7 +634,9 @@ class Assessment:
                            f"max |deviation| {c.max_deviation / inch:.3f} in")
             if t.iso_fit is not None:
                 out.append(f"  ISO 8608: Gd(n0) = {t.iso_fit.gd0 * 1e6:.3g}e-6 m^3, w = "
-                           f"{t.iso_fit.waviness:.2f}, class {t.iso_fit.road_class}")
+                           f"{t.iso_fit.waviness:.2f}, "
+                           + (f"class {t.iso_fit.road_class}" if t.iso_fit.iso_like else
+                              "not an ISO 8608-like spectrum (no class)"))
             else:
                 out.append(f"  ISO 8608 fit: not available ({t.iso_fit_error})")
             cr = t.critical
@@ -756,8 +758,9 @@ def _track_dict(t: TrackAssessment) -> dict:
                           "max_deviation": c.max_deviation,
                           "violations": _records(c.violations)} for c in t.straightedge],
         "iso8608": (None if fit is None else
-                    {"gd0": fit.gd0, "waviness": fit.waviness, "road_class": fit.road_class,
-                     "band": list(fit.band)}),
+                    {"gd0": fit.gd0, "waviness": fit.waviness,
+                     "road_class": fit.road_class if fit.iso_like else None,
+                     "iso_like": fit.iso_like, "band": list(fit.band)}),
         "iso8608_error": t.iso_fit_error,
         "psd_segment_length": t.spectrum.metadata["segment_length"],
         "critical": t.critical,

@@ -877,6 +877,8 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     if speeds is None:
         raise ValueError("speeds is required (m/s)")
     speeds = np.atleast_1d(check.finite_array("speeds", speeds))
+    if speeds.size == 0:
+        raise ValueError("speeds must hold at least one speed (m/s)")
     if speeds.ndim != 1:
         raise ValueError(f"speeds must be a number or a 1-D array, got shape {speeds.shape}")
     if speeds.size > 1:

@@ -168,6 +168,8 @@ class Scenario:
             raise ValueError(f"unknown scenario parameter(s) {sorted(unknown)}; "
                              f"known: {', '.join(self.parameters())}")
         p = replace(self, **params) if params else self
+        for key in ("n_modes", "realisation", "seed"):  # counts: 1.7 modes is an error
+            _whole(key, getattr(p, key))
         bridge = SimplySupportedBeam.from_frequency(
             p.span, p.bridge_frequency, mass=p.bridge_mass, damping_ratio=p.bridge_damping,
             n_modes=int(p.n_modes))
@@ -206,6 +208,14 @@ class Scenario:
         raw = iso8608_profile(length, p.profile_dx, gd0=1e-4, waviness=p.waviness, seed=rng,
                               name=f"ISO 8608 w={p.waviness:g} #{p.realisation}")
         return scale_to_iri(raw, p.iri, unit=p.iri_unit)
+
+
+def _whole(name, value) -> int:
+    """An integer-valued parameter (a count or an index), refused rather than truncated."""
+    v = check.real(name, value)
+    if v != int(v):
+        raise ValueError(f"{name} must be a whole number, got {value!r}")
+    return int(v)
 
 
 # --------------------------------------------------------------------------- sweeps
@@ -520,6 +530,9 @@ def monte_carlo(n_samples: int, scenario: Scenario | None = None, *, vary=("phas
             raise ValueError("vary='offset' needs offset_range=(min, max) in m")
         lo = check.nonnegative("offset_range[0]", offset_range[0])
         hi = check.nonnegative("offset_range[1]", offset_range[1])
+        if hi < lo:
+            raise ValueError(f"offset_range must be (min, max) with min <= max, got "
+                             f"{tuple(offset_range)!r}")
         # Drawn on the profile's sample grid: every sample of the batch then shares one
         # integration grid, so a sample equals its own single crossing exactly.
         dx = scenario.profile.dx if scenario.profile is not None else scenario.profile_dx

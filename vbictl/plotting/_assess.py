@@ -100,9 +100,10 @@ def _psd_figure(a, t, u):
     ax.loglog(s.n[keep] / nu, s.psd[keep] / gu, lw=0.9, label="Welch PSD")
     if t.iso_fit is not None:
         nf = np.geomspace(*t.iso_fit.band, 50)
+        verdict = (f"class {t.iso_fit.road_class}" if t.iso_fit.iso_like else
+                   "not ISO 8608-like")
         ax.loglog(nf / nu, t.iso_fit.psd(nf) / gu, "k--", label=f"ISO 8608 fit: Gd(n0) = "
-                  f"{t.iso_fit.gd0 * 1e6:.3g}e-6 m³, w = {t.iso_fit.waviness:.2f}, class "
-                  f"{t.iso_fit.road_class}")
+                  f"{t.iso_fit.gd0 * 1e6:.3g}e-6 m³, w = {t.iso_fit.waviness:.2f}, {verdict}")
     cr = t.critical
     (V, vu) = u.speed
     ax.axvspan(cr["n_min"] / nu, cr["n_max"] / nu, color="C3", alpha=0.15,
@@ -389,8 +390,9 @@ def _track_html(a, t, pngs, suffix, u) -> str:
     if fit is not None:
         out.append(f"<p>ISO 8608 fit over {fit.band[0] / nu:.3g} to {fit.band[1] / nu:.3g} {N}: "
                    f"G<sub>d</sub>(n<sub>0</sub>) = <b>{fit.gd0 * 1e6:.3g}×10⁻⁶ m³</b> (the "
-                   f"standard's unit), waviness w = <b>{fit.waviness:.2f}</b>, class "
-                   f"<b>{fit.road_class}</b>.</p>")
+                   f"standard's unit), waviness w = <b>{fit.waviness:.2f}</b>, "
+                   + (f"class <b>{fit.road_class}</b>.</p>" if fit.iso_like else
+                      "<b>not an ISO 8608-like spectrum</b>: no class is given.</p>"))
     else:
         out.append(f"<p>ISO 8608 fit not available: {e(t.iso_fit_error or '')}</p>")
     cr = t.critical

@@ -82,7 +82,8 @@ class _FileError(ParameterError):
 
 def _read_lines(path) -> list[str]:
     try:
-        with open(path, encoding="utf-8", errors="strict", newline=None) as fh:
+        # utf-8-sig: a byte-order mark (spreadsheets write one) is not part of the data
+        with open(path, encoding="utf-8-sig", errors="strict", newline=None) as fh:
             return fh.read().splitlines()
     except UnicodeDecodeError as exc:
         raise _FileError(path, None, f"not a text file ({exc.reason} at byte {exc.start})") \
@@ -94,17 +95,19 @@ def _numbers(text: str, path, line: int, count: int | None = None) -> np.ndarray
     if count is not None and len(fields) != count:
         raise _FileError(path, line, f"expected {count} numbers, found {len(fields)}: "
                                      f"{text.strip()[:60]!r}")
-    try:
-        values = np.array([float(f) for f in fields])
-    except ValueError:
-        bad = next(f for f in fields if not _is_number(f))
-        raise _FileError(path, line, f"cannot read {bad!r} as a number") from None
+    bad = next((f for f in fields if not _is_number(f)), None)
+    if bad is not None:
+        raise _FileError(path, line, f"cannot read {bad!r} as a number")
+    values = np.array([float(f) for f in fields])
     if not np.all(np.isfinite(values)):
         raise _FileError(path, line, f"non-finite value in {text.strip()[:60]!r}")
     return values
 
 
 def _is_number(text: str) -> bool:
+    # Python's float() reads "2_000" as 2000 (a literal's digit grouping): not in a data file
+    if "_" in text:
+        return False
     try:
         float(text)
     except ValueError:
@@ -397,6 +400,10 @@ def read_profile_csv(path, distance_unit: str = "in", elevation_unit: str = "in"
         bad = first_nonuniform(x, tolerance)
         if bad is not None:
             i, spacing, dx = bad
+            if spacing <= 0:  # not a spacing at all: the stations go back or repeat
+                found = (f"stations must increase: {x[i - 1] / du:.6g} then {x[i] / du:.6g} "
+                         f"{distance_unit} (data row {i})")
+                raise _FileError(path, line_no[i], found)
             found = (f"stations are not uniform: spacing {spacing / du:.6g} {distance_unit} "
                      f"here, typical spacing {dx / du:.6g} {distance_unit} (data row {i})")
             raise _FileError(path, line_no[i], literal(found) + "; pass {resample} to "

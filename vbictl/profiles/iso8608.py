@@ -265,7 +265,7 @@ def iso8608_profile(length: float, dx: float, *, road_class=None, gd0=None,
     """
     length = check.positive("length", length)
     dx = check.positive("dx", dx)
-    waviness = check.real("waviness", waviness)
+    waviness = check.positive("waviness", waviness)  # w <= 0 is no road spectrum
     n0 = check.positive("n0", n0)
     gd = _resolve_gd0(road_class, gd0, which)
     nyquist = 0.5 / dx
@@ -298,6 +298,10 @@ def iso8608_profile(length: float, dx: float, *, road_class=None, gd0=None,
                              "road_class": road_class})
 
 
+#: The waviness range of a spectrum taken as ISO 8608-like (:attr:`ISO8608Fit.iso_like`).
+ISO_LIKE_WAVINESS = (1.0, 4.0)
+
+
 @dataclass
 class ISO8608Fit:
     """Result of :func:`fit_iso8608`.
@@ -314,6 +318,12 @@ class ISO8608Fit:
         Break frequency (cycles/m) of a two-slope fit.
     road_class : str
         ISO class holding ``gd0`` (strictly meaningful for ``w`` near 2).
+    iso_like : bool
+        Whether the spectrum looks like an ISO 8608 road: a waviness in
+        :data:`ISO_LIKE_WAVINESS` (ISO 8608's 2, and the 1.5-3.5 of measured roads,
+        Kropac & Mucka 2009, widened to 1-4) and a ``Gd(n0)`` no smoother than ten
+        times below class A's mean. White noise (w near 0) or a constant road fit
+        a line too; their "class" means nothing.
     band : (float, float)
         Frequency range of the fit (cycles/m).
     spectrum : ProfileSpectrum
@@ -330,6 +340,11 @@ class ISO8608Fit:
     waviness2: float | None = None
     n_break: float | None = None
     n0: float = ISO8608_N0
+
+    @property
+    def iso_like(self) -> bool:
+        lo, hi = ISO_LIKE_WAVINESS
+        return bool(lo <= self.waviness <= hi and self.gd0 >= 0.1 * iso8608_gd0("A"))
 
     def psd(self, n):
         """The fitted PSD (m^3) at ``n`` (cycles/m)."""

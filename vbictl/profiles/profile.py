@@ -110,6 +110,8 @@ class Profile:
         self.dx = check.positive("dx", dx)
         self.start = check.real("start", start)
         self.name = name
+        if metadata is not None and not isinstance(metadata, dict):
+            raise TypeError(f"metadata must be a dict, got {type(metadata).__name__}")
         self.metadata = dict(metadata or {})
 
     def _replace(self, elevation=None, dx=None, start=None, **metadata) -> Profile:
@@ -179,6 +181,10 @@ class Profile:
             meta["resampled"] = {"method": "linear", "dx": dx, "source_samples": int(x.size)}
             return cls(np.interp(grid, x, z), dx, start=x[0], name=name, metadata=meta)
         bad = first_nonuniform(x, tolerance)
+        if bad is not None and bad[1] <= 0:  # the stations go back or repeat
+            i = bad[0]
+            raise ValueError(f"distance must increase: {x[i - 1]:g} then {x[i]:g} m at index "
+                             f"{i}")
         if bad is not None:
             i, spacing, dx = bad
             raise ValueError(f"distance: stations are not uniform: at index {i} the spacing is "

@@ -521,6 +521,8 @@ def _count_range(steps: _Steps, over, profile_end) -> tuple[int, int, float, flo
     """Steps counted ``[lo, hi)`` and the station range ``(origin, stop)`` they report."""
     if over is None:
         return 0, steps.n, steps.x0, steps.end
+    if not isinstance(over, (tuple, list, np.ndarray)) or len(over) != 2:
+        raise TypeError(f"over must be a pair of stations (x0, x1) in m, got {over!r}")
     try:
         # None at either end means "from the start" / "to the end of the profile"
         a = steps.x0 if over[0] is None else check.real("over[0]", over[0])
