@@ -253,7 +253,7 @@ def group_problem(B, n_modes, n_vehicles, steps=2000, seed=0):
     xs = np.stack([x[:-1] + 1e-9 * h, x[:-1] + 0.5 * h, x[1:] - 1e-9 * h])
     bridge = vb.SimplySupportedBeam.from_frequency(L, 3.0, mass=2e5, n_modes=n_modes)
     s = xs[..., None] - offsets
-    phi, dphi = bridge.shape(s), bridge.shape_slope(s)
+    phi, dphi = bridge.mode_shapes(s), bridge.mode_slopes(s)
     na, nv = n_vehicles, 2 * n_vehicles
     models = [vb.SprungMass.from_frequency(m, f, 0.1).linear_model()
               for m, f in zip(rng.uniform(5e3, 3e4, B * na), rng.uniform(1.5, 4.0, B * na))]
@@ -271,7 +271,7 @@ def group_problem(B, n_modes, n_vehicles, steps=2000, seed=0):
     scale = rng.uniform(0.8, 1.25, (B, 1))
     zeros = np.zeros((3, steps, 1, na))
     return _engine.EngineProblem(
-        h=h, phi=phi, dphi=dphi, r=zeros, g=zeros, phi_out=bridge.shape(np.array([L / 2])),
+        h=h, phi=phi, dphi=dphi, r=zeros, g=zeros, phi_out=bridge.mode_shapes(np.array([L / 2])),
         M=bridge.modal_mass * scale, C=bridge.modal_damping * scale,
         K=bridge.modal_stiffness * scale, speed=np.full(B, v), vehicle=vehicle, accel=accel,
         W=W, y0=np.zeros((B, 2 * n_modes + nv)))

@@ -165,8 +165,8 @@ with warnings.catch_warnings():
                                   initial_state=first.final_bridge_state)
 q_end = first.final_bridge_state
 print(f"bridge state when the first truck leaves: midspan deflection "
-      f"{q_end[0] * bridge.shape(L / 2)[0] / inch:+.4f} in, velocity "
-      f"{q_end[1] * bridge.shape(L / 2)[0] / inch:+.3f} in/s")
+      f"{q_end[0] * bridge.mode_shapes(L / 2)[0] / inch:+.4f} in, velocity "
+      f"{q_end[1] * bridge.mode_shapes(L / 2)[0] / inch:+.3f} in/s")
 rows = {"first truck (bridge at rest)": first,
         "second truck, from the first's final state": second}
 for name, r in rows.items():

@@ -168,7 +168,7 @@ plt.show()
 two = models[two_ref]
 at = L / 2
 exact = float(two.influence(at, at, static="beam"))
-modal = two.shape(at) ** 2 / two.modal_stiffness
+modal = two.mode_shapes(at) ** 2 / two.modal_stiffness
 flex_ss = float(ss.influence(at, at, static="beam"))
 print(f"static midspan flexibility (span 1): simply supported {flex_ss / (inch / kip):.5f} in/kip, "
       f"continuous {exact / (inch / kip):.5f} in/kip (ratio {exact / flex_ss:.3f}; 23/32 = 0.719)")

@@ -92,7 +92,7 @@ def test_scale_bridge_keeps_shapes_and_damping():
         assert np.allclose(scale_bridge(b, 2.0).frequencies, b.frequencies, rtol=1e-12)
         assert np.allclose(scale_bridge(b, 1.0, 4.0).frequencies, b.frequencies / 2, rtol=1e-12)
         x = np.linspace(0, b.length, 9)
-        assert np.allclose(s.shape(x), b.shape(x), atol=1e-12)
+        assert np.allclose(s.mode_shapes(x), b.mode_shapes(x), atol=1e-12)
     with pytest.raises(TypeError, match="bridge must be a SimplySupportedBeam, ContinuousBeam"):
         scale_bridge(object(), 2.0)
 

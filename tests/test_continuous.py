@@ -20,9 +20,10 @@ def test_one_span_equals_simply_supported_beam():
     assert np.all(np.abs(cb.modal_mass / ss.modal_mass - 1) < 1e-6 * j**4)  # measured <= 2.1e-5
     s = np.linspace(-1.0, L + 1.0, 301)
     # shapes: measured max error 1.9e-5 (mode 3, 32 elements); slopes relative to j pi / L
-    assert np.max(np.abs(cb.shape(s) - ss.shape(s))) < 5e-5
-    assert np.max(np.abs(cb.shape_slope(s) - ss.shape_slope(s)) / (j * np.pi / L)) < 5e-4
-    assert cb.shape(np.array([-0.1, L + 0.1])).tolist() == [[0.0] * 3] * 2  # zero off the span
+    assert np.max(np.abs(cb.mode_shapes(s) - ss.mode_shapes(s))) < 5e-5
+    assert np.max(np.abs(cb.mode_slopes(s) - ss.mode_slopes(s)) / (j * np.pi / L)) < 5e-4
+    # zero off the span
+    assert cb.mode_shapes(np.array([-0.1, L + 0.1])).tolist() == [[0.0] * 3] * 2
     # "beam" influence: Roark's simply supported point-load formula, to rounding (1e-10)
     a, x = np.meshgrid(np.linspace(0, L, 13), np.linspace(0, L, 11))
     assert np.allclose(cb.influence(a, x, "beam"), ss.influence(a, x, "beam"), rtol=1e-10,
@@ -74,7 +75,7 @@ def test_two_equal_spans_frequency_ratios():
                                               rel=1e-7)
     # mode 1 antisymmetric, mode 2 symmetric about the middle support
     s = np.linspace(0, L, 50)
-    phi_l, phi_r = cb.shape(s), cb.shape(2 * L - s)
+    phi_l, phi_r = cb.mode_shapes(s), cb.mode_shapes(2 * L - s)
     assert np.allclose(phi_l[:, 0], -phi_r[:, 0], atol=1e-12)
     assert np.allclose(phi_l[:, 1], phi_r[:, 1], atol=1e-12)
     assert cb.output_points.tolist() == [L / 2, 1.5 * L]
@@ -123,10 +124,10 @@ def test_modes_are_mass_orthogonal():
     s = (x[:-1, None] + x[1:, None]) / 2 + np.diff(x)[:, None] / 2 * gx
     w = np.diff(x)[:, None] / 2 * gw
     mbar = np.repeat(cb.mass_per_length, 8)[:, None]
-    phi = cb.shape(s)
+    phi = cb.mode_shapes(s)
     gram = np.einsum("eg,egi,egj->ij", mbar * w, phi, phi)
     assert np.allclose(gram, np.diag(cb.modal_mass), rtol=0, atol=1e-10 * cb.modal_mass.max())
-    assert np.allclose(np.max(np.abs(cb.shape(np.linspace(0, cb.length, 4001))), axis=0), 1.0,
+    assert np.allclose(np.max(np.abs(cb.mode_shapes(np.linspace(0, cb.length, 4001))), axis=0), 1.0,
                        atol=1e-6)  # max |phi| = 1 (exact per element; grid sampling 1e-6)
 
 
@@ -177,7 +178,7 @@ def test_from_midspan_stiffness():
     assert two.frequencies[0] == pytest.approx(3.0, rel=eigen)
     mode = ContinuousBeam.from_midspan_stiffness([30.0, 40.0], 3.0, 5e7, "mode", span=0)
     x = mode.output_points[0]
-    assert mode.modal_stiffness[0] / mode.shape(x)[0] ** 2 == pytest.approx(
+    assert mode.modal_stiffness[0] / mode.mode_shapes(x)[0] ** 2 == pytest.approx(
         5e7, rel=_rounding(mode)[1])
 
 

@@ -210,7 +210,7 @@ def test_bridge_receptance_two_modes_closed_form():
     h = fr.bridge_receptance(b, a, w, at=x)
     assert h.input_labels == ["force"] and h.output_labels == ["deflection"]
     M, C, K = b.modal_mass, b.modal_damping, b.modal_stiffness
-    phi_a, phi_x = b.shape(a), b.shape(x)
+    phi_a, phi_x = b.mode_shapes(a), b.mode_shapes(x)
     expected = sum(phi_a[j] * phi_x[j] / (K[j] - w**2 * M[j] + 1j * w * C[j]) for j in range(2))
     np.testing.assert_allclose(h.frdata[0, 0], expected, rtol=1e-10)
     with pytest.raises(ValueError, match="position must be in"):

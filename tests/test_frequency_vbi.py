@@ -75,7 +75,7 @@ def test_convective_term_is_exactly_v_phi_prime():
     # zc_dot gains v phi'(s) q: through the damper into the vehicle's acceleration (c/m)
     # and, through the road force f, into the bridge's modal force phi(s) (-c) v phi'(s) q.
     m, c, M = truck.mass, truck.damping, bridge.modal_mass[0]
-    phi, dphi = bridge.shape(s)[0], bridge.shape_slope(s)[0]
+    phi, dphi = bridge.mode_shapes(s)[0], bridge.mode_slopes(s)[0]
     dA = np.zeros((4, 4))
     dA[3, 0] = c / m * v * dphi
     dA[1, 0] = -phi * c * v * dphi / M

@@ -92,11 +92,12 @@ def test_simply_supported_modal_properties():
                        rtol=1e-14)
     assert np.allclose(b.modal_mass, m * L / 2)
     assert np.allclose(b.modal_damping, 2 * 0.02 * b.circular_frequencies * m * L / 2)
-    assert np.allclose(b.shape(L / 2), [1, 0, -1, 0], atol=1e-15)
-    assert np.allclose(b.shape(np.array([-1.0, L + 1])), 0)
+    assert np.allclose(b.mode_shapes(L / 2), [1, 0, -1, 0], atol=1e-15)
+    assert np.allclose(b.mode_shapes(np.array([-1.0, L + 1])), 0)
     # slope is the derivative of the shape (central difference)
     s, e = 7.3, 1e-6
-    assert np.allclose(b.shape_slope(s), (b.shape(s + e) - b.shape(s - e)) / (2 * e), rtol=1e-8)
+    assert np.allclose(b.mode_slopes(s), (b.mode_shapes(s + e) - b.mode_shapes(s - e)) / (2 * e),
+                       rtol=1e-8)
 
 
 def test_beam_influence_is_exact_elastic_solution():
@@ -128,7 +129,7 @@ def test_bridge_statespace_named_and_consistent():
 def test_lumped_bridge():
     b = vb.LumpedBridge(mass=1e5, stiffness=4e7, length=30.0, damping_ratio=0.02)
     assert b.frequencies[0] == pytest.approx(np.sqrt(400) / (2 * np.pi))
-    assert b.shape(15.0)[0] == 1.0 and b.shape(31.0)[0] == 0.0
+    assert b.mode_shapes(15.0)[0] == 1.0 and b.mode_shapes(31.0)[0] == 0.0
     assert b.static_deflection(1e4) == pytest.approx(1e4 / 4e7)
     assert b.static_deflection(1e4, static="beam") == b.static_deflection(1e4)
 

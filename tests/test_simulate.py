@@ -104,7 +104,7 @@ def test_yang_lin_yau_small_mass_limit():
     q_st = -m * g / bridge.modal_stiffness[0]
     u = q_st / (1 - S**2) * (np.sin(np.pi * v * t / 25.0) ** 2
                              - S * np.sin(wb * t) * np.sin(np.pi * v * t / 25.0))
-    zc = bridge.shape(resp.position)[:, 0] * resp.modal_states[:, 0]
+    zc = bridge.mode_shapes(resp.position)[:, 0] * resp.modal_states[:, 0]
     assert np.max(np.abs(zc - u)) <= 1e-4 * np.max(np.abs(u))
     # Spectral content of the vehicle acceleration: a least-squares fit on exactly these
     # frequencies (and f_v) explains it to 1e-4 of its peak.

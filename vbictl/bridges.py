@@ -41,8 +41,8 @@ class Bridge:
     """Base class: modal properties shared by every bridge model.
 
     Subclasses set ``length``, ``modal_mass``, ``modal_stiffness``,
-    ``damping_ratio`` (arrays over modes) and implement :meth:`shape`,
-    :meth:`shape_slope` and :meth:`influence`.
+    ``damping_ratio`` (arrays over modes) and implement :meth:`mode_shapes`,
+    :meth:`mode_slopes` and :meth:`influence`.
     """
 
     length: float
@@ -75,11 +75,11 @@ class Bridge:
         """Default output stations along the span (m): midspan."""
         return np.array([self.length / 2])
 
-    def shape(self, s) -> np.ndarray:  # pragma: no cover - abstract
+    def mode_shapes(self, s) -> np.ndarray:  # pragma: no cover - abstract
         """Mode shapes at span coordinate(s) ``s``: shape ``np.shape(s) + (n_modes,)``."""
         raise NotImplementedError
 
-    def shape_slope(self, s) -> np.ndarray:  # pragma: no cover - abstract
+    def mode_slopes(self, s) -> np.ndarray:  # pragma: no cover - abstract
         """Mode-shape slopes ``d phi_j / ds`` at ``s``, zero off the span."""
         raise NotImplementedError
 
@@ -94,8 +94,8 @@ class Bridge:
         check.choice("static", static, ("model", "beam"))
         if static == "beam":
             return self._beam_influence(np.asarray(load_at, float), np.asarray(at, float))
-        phi_load = self.shape(load_at)
-        phi_at = self.shape(at)
+        phi_load = self.mode_shapes(load_at)
+        phi_at = self.mode_shapes(at)
         return np.sum(phi_load * phi_at / self.modal_stiffness, axis=-1)
 
     def _beam_influence(self, load_at, at):  # pragma: no cover - abstract
@@ -257,13 +257,13 @@ class SimplySupportedBeam(Bridge):
                                                stiffness_factor)
         return cls(length, EI, mbar, damping_ratio=damping_ratio, n_modes=n_modes)
 
-    def shape(self, s) -> np.ndarray:
+    def mode_shapes(self, s) -> np.ndarray:
         s = np.asarray(s, dtype=float)[..., None]
         j = np.arange(1, self.n_modes + 1)
         on = (s >= 0) & (s <= self.length)
         return np.where(on, np.sin(j * np.pi * s / self.length), 0.0)
 
-    def shape_slope(self, s) -> np.ndarray:
+    def mode_slopes(self, s) -> np.ndarray:
         s = np.asarray(s, dtype=float)[..., None]
         j = np.arange(1, self.n_modes + 1)
         on = (s >= 0) & (s <= self.length)
@@ -333,11 +333,11 @@ class LumpedBridge(Bridge):
         return (f"LumpedBridge(mass={self.mass:.6g}, stiffness={self.stiffness:.6g}, "
                 f"length={self.length:.6g}, damping_ratio={float(self.damping_ratio[0])})")
 
-    def shape(self, s) -> np.ndarray:
+    def mode_shapes(self, s) -> np.ndarray:
         s = np.asarray(s, dtype=float)[..., None]
         return np.where((s >= 0) & (s <= self.length), 1.0, 0.0)
 
-    def shape_slope(self, s) -> np.ndarray:
+    def mode_slopes(self, s) -> np.ndarray:
         return np.zeros(np.shape(s) + (1,))
 
     def _beam_influence(self, load_at, at):
@@ -654,10 +654,10 @@ class ContinuousBeam(Bridge):
         """Total mass (kg)."""
         return float(np.sum(self.mass_per_length * self.span_lengths))
 
-    def shape(self, s) -> np.ndarray:
+    def mode_shapes(self, s) -> np.ndarray:
         return self._interpolate(s, self._w, self._theta, deriv=False)
 
-    def shape_slope(self, s) -> np.ndarray:
+    def mode_slopes(self, s) -> np.ndarray:
         return self._interpolate(s, self._w, self._theta, deriv=True)
 
     def _beam_influence(self, load_at, at):

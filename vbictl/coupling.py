@@ -88,12 +88,12 @@ def interconnect(bridge, vehicle, speed, bridge_start=0.0, output_points=None,
 
     def kinematics(t, x, u, params):
         s = span_coordinate(t)
-        phi, dphi = bridge.shape(s), (ratios * speed)[:, None] * bridge.shape_slope(s)
+        phi, dphi = bridge.mode_shapes(s), (ratios * speed)[:, None] * bridge.mode_slopes(s)
         q, qd = u[2 * na:2 * na + n], u[2 * na + n:]
         return np.concatenate([u[:na] + phi @ q, u[na:2 * na] + dphi @ q + phi @ qd])
 
     def load(t, x, u, params):
-        phi = bridge.shape(span_coordinate(t))
+        phi = bridge.mode_shapes(span_coordinate(t))
         return np.concatenate([phi.T @ (u - weights), weights - u])
 
     blocks = [
@@ -104,7 +104,7 @@ def interconnect(bridge, vehicle, speed, bridge_start=0.0, output_points=None,
         ct.nlsys(None, load, inputs=forces,
                  outputs=[f"Q[{j}]" for j in range(n)] + _indexed("contact_force", na),
                  name="load"),
-        ct.ss(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((len(pts), 0)), bridge.shape(pts),
+        ct.ss(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((len(pts), 0)), bridge.mode_shapes(pts),
               inputs=q_names, outputs=_indexed("deflection", len(pts)), name="deflection"),
     ]
     n_acc = vehicle.linear_model().Ca.shape[0]

@@ -197,11 +197,11 @@ def moving_load_response(bridge: Bridge, time, forces, speed: float, *, axle_off
     # Magnitudes at the sub-nodes: linear on each interval from its right-limit
     # start to its left-limit end; the last sub-node of interval k is node k + 1.
     Nt = (N[:-1, None] * (1 - frac[:, None]) + N_left[1:, None] * frac[:, None])  # (S, m+1, na)
-    Q_end = -np.einsum("ti,tij->tj", N_left[1:], bridge.shape(
+    Q_end = -np.einsum("ti,tij->tj", N_left[1:], bridge.mode_shapes(
         speed * t[1:, None] - offsets - bridge_start))
     Nt = np.concatenate([Nt[:, :-1].reshape(-1, offsets.size), N[-1:]])
     s = speed * tt[:, None] - offsets - bridge_start
-    Q = -np.einsum("ti,tij->tj", Nt, bridge.shape(s))  # (Tt, n) modal force, upward positive
+    Q = -np.einsum("ti,tij->tj", Nt, bridge.mode_shapes(s))  # (Tt, n) modal force, upward positive
     # Each step ends at its left limit: for the step into node k + 1 that differs
     # from the right limit Q[(k + 1) m] where the load jumps.
     Q_left = Q[1:].copy()
@@ -222,7 +222,7 @@ def moving_load_response(bridge: Bridge, time, forces, speed: float, *, axle_off
         q = q_new
         out[k + 1, :n], out[k + 1, n:] = q, qd
     states = out[::m]
-    w = states[:, :n] @ bridge.shape(pts).T
+    w = states[:, :n] @ bridge.mode_shapes(pts).T
     return MovingLoadResponse(time=t, position=speed * t, displacement=w[:, 0] if pts.size == 1
                               else w, modal_states=states, output_points=pts)
 
@@ -255,10 +255,10 @@ class _RigidRoad(Bridge):
     def output_points(self) -> np.ndarray:
         return self._output_points
 
-    def shape(self, s) -> np.ndarray:
+    def mode_shapes(self, s) -> np.ndarray:
         return np.zeros(np.shape(s) + (self.n_modes,))
 
-    def shape_slope(self, s) -> np.ndarray:
+    def mode_slopes(self, s) -> np.ndarray:
         return np.zeros(np.shape(s) + (self.n_modes,))
 
 
@@ -279,7 +279,7 @@ def _contact_force_left(resp: CrossingResponse, profile) -> np.ndarray:
     else:
         r, g = profile.elevation_at(stations), profile.slope_at(stations)
     s = stations - resp.bridge_start
-    phi, dphi = resp.bridge.shape(s), resp.bridge.shape_slope(s)
+    phi, dphi = resp.bridge.mode_shapes(s), resp.bridge.mode_slopes(s)
     n = resp.bridge.n_modes
     q, qd = resp.modal_states[:, :n], resp.modal_states[:, n:]
     zc = r + np.einsum("tij,tj->ti", phi, q)

@@ -711,8 +711,8 @@ def bridge_receptance(bridge, position: float | None = None, omega=None, *,
     out = L / 2 if at is None else check.in_range("at", at, 0.0, L, closed_high=True)
     ss = bridge.statespace()
     n = bridge.n_modes
-    B = ss.B @ bridge.shape(pos).reshape(n, 1)
-    C = np.hstack([bridge.shape(out).reshape(1, n), np.zeros((1, n))])
+    B = ss.B @ bridge.mode_shapes(pos).reshape(n, 1)
+    C = np.hstack([bridge.mode_shapes(out).reshape(1, n), np.zeros((1, n))])
     sys = ct.ss(ss.A, B, C, 0, inputs=["force"], outputs=["deflection"], states=ss.state_labels,
                 name="receptance")
     if omega is None:

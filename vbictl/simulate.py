@@ -82,8 +82,8 @@ def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds) -> np.ndarray:
     off, rho = axles
     for s_front in (-1.0, bridge.length / 2):
         s = rho * s_front - off
-        A = _engine.system_matrix(M, C, K, blocks, speeds, bridge.shape(s),
-                                  rho[:, None] * bridge.shape_slope(s))
+        A = _engine.system_matrix(M, C, K, blocks, speeds, bridge.mode_shapes(s),
+                                  rho[:, None] * bridge.mode_slopes(s))
         if A.shape[-1]:
             fmax = np.maximum(fmax, np.max(np.abs(np.linalg.eigvals(A)), axis=-1) / (2 * np.pi))
     return fmax
@@ -225,7 +225,7 @@ def _geometry(bridge, vehicle, profiles, bridge_start, x_end, h_max, output_poin
     xs = _stage_positions(x)
     s = rho * xs[..., None] - off - bridge_start  # (3, S, na)
     # d(phi)/d(reference travel): the engine multiplies by v for the convective term
-    phi, dphi = bridge.shape(s), rho[:, None] * bridge.shape_slope(s)
+    phi, dphi = bridge.mode_shapes(s), rho[:, None] * bridge.mode_slopes(s)
     pts = bridge.output_points if output_points is None else check.finite_array(
         "output_points", np.atleast_1d(output_points), ndim=1, min_size=1)
     if np.any(pts < 0) or np.any(pts > bridge.length):
@@ -267,8 +267,8 @@ class _StartContact:
     def of(cls, bridge, vehicle, bridge_start):
         axles = _axles(vehicle)
         s = -axles[0] - bridge_start
-        return cls(axles, bridge.n_modes, bridge.shape(s),
-                   axles[1][:, None] * bridge.shape_slope(s))
+        return cls(axles, bridge.n_modes, bridge.mode_shapes(s),
+                   axles[1][:, None] * bridge.mode_slopes(s))
 
     def state(self, vehicle, nv, r0, g0, speed, initial_state):
         """The full initial state: ``initial_state`` if complete, else the vehicle in static
@@ -566,7 +566,7 @@ def _static_references(bridges, vehicles, loads, K, static, pts) -> np.ndarray:
     per_member = (loads[:, :, None] / K[:, None, :]).reshape(B, -1)
     for k, at in enumerate(pts):
         s = _static_positions(ref_b.length, axles, at)
-        shapes = (ref_b.shape(s) * ref_b.shape(at)).reshape(s.shape[0], -1)  # (P, na n)
+        shapes = (ref_b.mode_shapes(s) * ref_b.mode_shapes(at)).reshape(s.shape[0], -1)  # (P, na n)
         if shapes.shape[1] == 1:  # one axle, one mode: the peak of the one shape
             out[:, k] = np.abs(per_member[:, 0]) * np.max(np.abs(shapes))
             continue
@@ -663,7 +663,7 @@ def crossing_response(bridge, vehicle, profile=None, speed=None, *, bridge_start
     labels = _labels(bridge, vehicle, pts)
     r_nodes, g_nodes = _profile_tables(profile, np.concatenate([xs[0], xs[2][-1:]]), axles)
     inputs = np.concatenate([r_nodes, speed * g_nodes], axis=1).T
-    phi_out = bridge.shape(pts)
+    phi_out = bridge.mode_shapes(pts)
     lm = vehicle.linear_model()
     block, accel = _engine.vehicle_block(lm)
     r, g = _profile_tables(profile, xs, axles)
@@ -880,7 +880,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
                    for v, lm, p, s_, row in zip(vehicle_list, lms, profile_list, speeds, rows,
                                                 strict=True)])
     problem = _engine.EngineProblem(
-        h=np.diff(x), phi=phi, dphi=dphi, r=r, g=g, phi_out=ref_b.shape(pts),
+        h=np.diff(x), phi=phi, dphi=dphi, r=r, g=g, phi_out=ref_b.mode_shapes(pts),
         M=M, C=C, K=K, speed=speeds, vehicle=V, accel=np.stack([blk[1] for blk in blocks]),
         W=np.stack([lm.static_load for lm in lms]), y0=y0)
     mask = _window_mask(x - bridge_start, window, ref_b.length)
@@ -911,7 +911,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
 def _check_shared_geometry(bridges, vehicles, n_states):
     ref_b, ref_v = bridges[0], vehicles[0]
     probe = np.linspace(0, ref_b.length, 7)
-    ref_shape = ref_b.shape(probe)
+    ref_shape = ref_b.mode_shapes(probe)
     # Sine and lumped shapes follow from the length and mode count alone.
     by_length = isinstance(ref_b, (SimplySupportedBeam, LumpedBridge))
     for i, b in enumerate(bridges[1:], 1):
@@ -919,7 +919,7 @@ def _check_shared_geometry(bridges, vehicles, n_states):
             continue
         if (type(b) is not type(ref_b) or b.n_modes != ref_b.n_modes
                 or abs(b.length - ref_b.length) > 1e-9 * ref_b.length
-                or (not by_length and not np.allclose(b.shape(probe), ref_shape))):
+                or (not by_length and not np.allclose(b.mode_shapes(probe), ref_shape))):
             raise ValueError(f"bridges[{i}] differs in type, length or mode shapes from "
                              "bridges[0]; a batch shares its geometry (run separate batches)")
     # one vectorised comparison of the axle layouts (this runs for every member)
@@ -1003,10 +1003,10 @@ def notes_euler_response(bridge, vehicle, profile, speed, *, bridge_start=0.0, x
     M, C, K = bridge.modal_mass, bridge.modal_damping, bridge.modal_stiffness
     m, k, c = vehicle.mass, vehicle.stiffness, vehicle.damping
     W = vehicle.weight
-    phi, dphi = bridge.shape(x - bridge_start), bridge.shape_slope(x - bridge_start)
+    phi, dphi = bridge.mode_shapes(x - bridge_start), bridge.mode_slopes(x - bridge_start)
     r = profile.elevation_at(x)
     rd = speed * profile.slope_at(np.minimum(x, profile.end - 1e-9 * profile.dx))
-    phi_mid = bridge.shape(bridge.length / 2)
+    phi_mid = bridge.mode_shapes(bridge.length / 2)
     q, qd = np.zeros(M.size), np.zeros(M.size)
     z, zd = r[0], rd[0]
     w, force, acc = (np.empty(x.size) for _ in range(3))
