@@ -120,8 +120,9 @@ LAYERS = [
      "SI values of US customary units and IRI conversions (:mod:`vbictl.units`). "
      "Multiply a US number by a unit to get SI; divide an SI result by it to read it back."),
     ("Models", ("vbictl.bridges", "vbictl.vehicles", "vbictl.examples"),
-     "Bridges and vehicles: physical parameters, validation, derived quantities and "
-     "``.statespace()``; :mod:`vbictl.examples` holds the study notes' parameter sets."),
+     "Bridges and vehicles: physical parameters, validation, derived quantities; each "
+     "model is a ``control.StateSpace`` itself. :mod:`vbictl.examples` holds the study "
+     "notes' parameter sets."),
     ("Coupling", ("vbictl.coupling",),
      "The time-varying vehicle-bridge coupling as a python-control system."),
     ("Profiles", ("vbictl.profiles",),

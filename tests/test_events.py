@@ -266,8 +266,7 @@ def test_vehicle_group_model():
     assert g.weight == pytest.approx(a.weight + q.weight + 1e4)
     assert g.equilibrium_state([1.0, 2.0, 3.0], [0.1, 0.2, 0.3]).tolist() == [1, 0.1, 2, 0.2,
                                                                               2, 0.2]
-    sys = g.statespace()
-    assert sys.output_labels[-3:] == ["acceleration[0]", "acceleration[1]", "acceleration[2]"]
+    assert g.output_labels[-3:] == ["acceleration[0]", "acceleration[1]", "acceleration[2]"]
     # the python-control path (interconnect) accepts the group too
     assert vb.interconnect(bridge(), g, V).noutputs == 1 + 3 + 3
 

@@ -102,7 +102,7 @@ def _golden_closed_form(s):
 
 
 def test_spatial_frequency_response_golden_car_closed_form():
-    sys = vb.GoldenCar().statespace()
+    sys = vb.GoldenCar()  # driven by zc_dot: the response per elevation is j w times it
     v = 80 * kmh
     n = np.geomspace(0.02, 5.0, 300)
     resp = fr.spatial_frequency_response(sys, n, speed=v, outputs="acceleration")
@@ -121,7 +121,7 @@ def test_spatial_frequency_response_golden_car_closed_form():
 
 def test_rate_input_is_folded_into_elevation():
     truck = _truck()
-    sys = truck.statespace()
+    sys = truck.replace(inputs=("zc", "zc_dot"))
     v, n = 20.0, np.array([0.05, 0.1, 0.3])
     w = 2 * np.pi * v * n
     raw = np.asarray(sys(1j * w, squeeze=False))
@@ -130,6 +130,15 @@ def test_rate_input_is_folded_into_elevation():
     np.testing.assert_allclose(folded.frdata[:, 0], raw[:, 0] + 1j * w * raw[:, 1])
     only_rate = fr.spatial_frequency_response(sys, n, speed=v, inputs=["zc_dot"])
     np.testing.assert_allclose(only_rate.frdata[:, 0], raw[:, 1])
+    # The default form, driven by zc_dot alone, gives the same response per elevation.
+    for inputs in (None, "zc"):
+        alone = fr.spatial_frequency_response(truck, n, speed=v, inputs=inputs)
+        assert alone.input_labels == ["zc"]
+        np.testing.assert_allclose(alone.frdata, folded.frdata, rtol=1e-12)
+    # Named explicitly, its rate input stays a rate: per m/s of zc_dot, 1 / (j w) of that.
+    rate = fr.spatial_frequency_response(truck, n, speed=v, inputs="zc_dot")
+    assert rate.input_labels == ["zc_dot"]
+    np.testing.assert_allclose(1j * w * rate.frdata[:, 0], folded.frdata[:, 0], rtol=1e-12)
     # Contact force of the sprung mass: m s^2 (k + c s) / (m s^2 + c s + k) per metre.
     m, k, c = truck.mass, truck.stiffness, truck.damping
     s = 1j * w
@@ -138,7 +147,7 @@ def test_rate_input_is_folded_into_elevation():
 
 
 def test_spatial_frequency_response_bad_input():
-    sys = _truck().statespace()
+    sys = _truck()
     with pytest.raises(ValueError, match="speed must be > 0"):
         fr.spatial_frequency_response(sys, speed=0.0)
     with pytest.raises(ValueError, match="not one of the system's inputs"):
@@ -153,8 +162,8 @@ def test_spatial_frequency_response_bad_input():
 
 def _two_axle_system():
     """Two independent sprung masses as one two-axle system (inputs zc[i], zc_dot[i])."""
-    a = vb.SprungMass.from_frequency(1000.0, 2.0, 0.2).statespace()
-    b = vb.SprungMass.from_frequency(1000.0, 2.0, 0.2).statespace()
+    a = vb.SprungMass.from_frequency(1000.0, 2.0, 0.2, inputs=("zc", "zc_dot"))
+    b = vb.SprungMass.from_frequency(1000.0, 2.0, 0.2, inputs=("zc", "zc_dot"))
     both = ct.append(a, b)
     return ct.ss(both.A, both.B[:, [0, 2, 1, 3]], both.C[[0, 2]], both.D[[0, 2]][:, [0, 2, 1, 3]],
                  inputs=["zc[0]", "zc[1]", "zc_dot[0]", "zc_dot[1]"],
@@ -269,7 +278,7 @@ def test_psd_prediction_matches_simulated_crossing_within_5_percent(generate):
     v = 720 * inch
     dx, r, r_dot, lead = generate(v)
     # The first 100 m (5.5 s) is the start transient (time constant 1/(zeta w) = 0.25 s).
-    sys = truck.statespace()
+    sys = truck.replace(inputs=("zc", "zc_dot"))
     t = np.arange(r.size) * dx / v
     _, y, _ = scipy.signal.lsim((sys.A, sys.B, sys.C, sys.D), np.column_stack([r, r_dot]), t)
     sim_rms = np.sqrt(np.mean(y[lead:, 0] ** 2))
@@ -341,11 +350,11 @@ def test_spatial_bode_plot_axes_are_wavelength_and_forcing_frequency():
     # By spatial frequency, through the result's own .plot().
     c2 = h.plot(xaxis="spatial_frequency")
     np.testing.assert_allclose(c2.lines[0, 0][0].get_xdata(), h.spatial_frequencies)
-    res = fr.response_psd(truck.statespace(), _iso_c, v)
+    res = fr.response_psd(truck, _iso_c, v)
     c3 = response_psd_plot(res, outputs="road_force")
     np.testing.assert_allclose(c3.lines[0, 0][0].get_ydata(), res.psd[0])
     with pytest.raises(ValueError, match="speed .* is required"):
-        spatial_bode_plot(truck.statespace())
+        spatial_bode_plot(truck)
     plt.close("all")
 
 

@@ -34,7 +34,7 @@ def test_frozen_at_span_ends_is_uncoupled(end, convective):
     s = 0.0 if end == "entry" else bridge.length
     sys = fr.frozen_system(bridge, truck, s, speed=720 * inch, bridge_start=30.0,
                            convective=convective)
-    uncoupled = np.concatenate([bridge.statespace().poles(), truck.statespace().poles()])
+    uncoupled = np.concatenate([bridge.poles(), truck.poles()])
     np.testing.assert_allclose(_sorted_poles(sys.poles()), _sorted_poles(uncoupled),
                                rtol=1e-7)
 

@@ -183,14 +183,14 @@ def test_backend_choice(monkeypatch):
 
 # -- closed forms ----------------------------------------------------------------------
 def golden_car_slope_response(wavelength):
-    """|H(j 2 pi V / lambda)| from profile slope to x3 - x1, from GoldenCar().statespace().
+    """|H(j 2 pi V / lambda)| from profile slope to x3 - x1, from the GoldenCar system.
 
     The slope-state model shares the elevation model's matrices (differentiate the
     LTI equations with respect to distance), so H is the transfer function from the
     contact elevation ``zc`` to the suspension deflection ``zu - zs``; equivalently
     the elevation-to-deflection-rate function divided by ``j omega``.
     """
-    sys = GoldenCar().statespace()
+    sys = GoldenCar(inputs=("zc", "zc_dot"))  # no tyre damping: zc_dot's column is zero
     deflection = ct.ss(sys.A, sys.B[:, [0]], np.array([[-1.0, 0.0, 1.0, 0.0]]), 0.0)
     omega = 2 * np.pi * GOLDEN_CAR["speed"] / wavelength
     return abs(complex(deflection(1j * omega)))

@@ -112,10 +112,11 @@ def test_beam_influence_is_exact_elastic_solution():
 
 def test_bridge_statespace_named_and_consistent():
     b = vb.SimplySupportedBeam.from_frequency(20.0, 3.0, mass=1e5, damping_ratio=0.05, n_modes=3)
-    sys = b.statespace()
+    sys = b
     assert isinstance(sys, ct.StateSpace)
     assert sys.input_labels == ["Q[0]", "Q[1]", "Q[2]"]
-    assert sys.output_labels == ["q[0]", "q[1]", "q[2]", "q_dot[0]", "q_dot[1]", "q_dot[2]"]
+    assert sys.output_labels == ["q[0]", "q[1]", "q[2]", "q_dot[0]", "q_dot[1]", "q_dot[2]",
+                                 "deflection"]
     assert not set(sys.output_labels) & set(sys.state_labels)
     # the poles are the modes: -zeta w +- j w sqrt(1 - zeta^2)
     w = b.circular_frequencies
@@ -139,7 +140,7 @@ def test_lumped_bridge():
 
 def test_sprung_mass_statespace_transfer_function():
     m, k, c = 1000.0, 4e5, 2e3
-    sys = vb.SprungMass(m, k, c).statespace()
+    sys = vb.SprungMass(m, k, c, inputs=("zc", "zc_dot"))
     assert sys.input_labels == ["zc", "zc_dot"] and sys.state_labels == ["z", "z_dot"]
     # Road force from the contact elevation: f = k(z - zc) + c(z' - zc') with
     # z/zc = (cs + k)/(ms^2 + cs + k)  =>  f/zc = -m s^2 (cs + k)/(m s^2 + c s + k).
@@ -169,7 +170,7 @@ def test_golden_car_parameters_and_frequencies():
 
 def test_moving_force_has_no_states():
     v = vb.MovingForce(1e5)
-    sys = v.statespace()
+    sys = v
     assert sys.nstates == 0 and v.weight == 1e5
     assert np.all(sys.D == 0)
 

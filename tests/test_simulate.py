@@ -78,8 +78,8 @@ def test_sprung_mass_steady_state_on_sinusoid_matches_transfer_function():
     steady = resp.position > 30 * lam  # 20 % damping: the transient has decayed by e^-40
     dyn = resp.contact_force[steady] - truck.weight
     w = 2 * np.pi * v / lam
-    H = truck.statespace()(1j * w)
-    expected = abs(H[0, 0] + 1j * w * H[0, 1]) * A
+    # the truck is driven by the road's vertical velocity: per metre of elevation, j w times
+    expected = abs(1j * w * truck(1j * w)[0, 0]) * A
     # The sampled profile's slope is a staircase, so the damper force jumps at every sample
     # by c v (slope change); node values are right limits, off the smooth sinusoid's force by
     # at most c v A (2 pi / lambda)^2 dx / 2. That bound, plus 1e-5, is the tolerance.

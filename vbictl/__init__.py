@@ -8,7 +8,7 @@ Models
     :class:`SimplySupportedBeam`, :class:`ContinuousBeam`, :class:`LumpedBridge` (bridges);
     :class:`SprungMass`, :class:`QuarterCar`, :class:`GoldenCar`,
     :class:`MovingForce`, :class:`TwoAxleTruck`, :class:`VehicleGroup` (vehicles).
-    Each has ``.statespace()``.
+    Each **is** a ``control.StateSpace`` with named signals, immutable (``.replace(...)``).
 Coupling
     :func:`interconnect` -- the coupled, time-varying python-control system.
 Profiles

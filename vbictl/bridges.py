@@ -9,11 +9,14 @@ upward positive, and each mode obeys ``M_j q_j'' + C_j q_j' + K_j q_j = Q_j``.
 
 from __future__ import annotations
 
+import warnings
+
 import control as ct
 import numpy as np
 import scipy.linalg
 
 from . import _validation as check
+from ._lti import LTIModel, indexed
 
 __all__ = ["Bridge", "ContinuousBeam", "LumpedBridge", "SimplySupportedBeam",
            "beam_from_midspan_stiffness"]
@@ -37,12 +40,35 @@ def _damping_ratios(damping_ratio, n_modes: int) -> np.ndarray:
     return zeta
 
 
-class Bridge:
-    """Base class: modal properties shared by every bridge model.
+class Bridge(LTIModel):
+    """Base class: a bridge's modal model, and the modal properties every bridge shares.
 
-    Subclasses set ``length``, ``modal_mass``, ``modal_stiffness``,
-    ``damping_ratio`` (arrays over modes) and implement :meth:`mode_shapes`,
-    :meth:`mode_slopes` and :meth:`influence`.
+    A bridge **is** a ``control.StateSpace``: each mode obeys
+    ``M_j q_j'' + C_j q_j' + K_j q_j = Q_j``, so ``control.bode_plot(bridge)``,
+    ``control.poles(bridge)`` and ``control.interconnect([bridge, ...])`` work on it
+    directly.
+
+    * inputs ``Q[j]``: modal forces (N);
+    * outputs ``q[j]``, ``q_dot[j]``: modal displacements (m) and velocities (m/s), then
+      ``deflection`` (``deflection[i]`` for several) at the :attr:`output_points`,
+      ``w = sum_j phi_j(x) q_j`` (m, upward);
+    * states ``eta[j]``, ``eta_dot[j]``: the modal displacements and velocities again,
+      named apart so that ``to_pandas()`` keeps both.
+
+    The physical parameters are read-only attributes and the only source of the
+    matrices; a changed bridge is a new one (:meth:`replace`). Subclasses set
+    ``length``, ``modal_mass``, ``modal_stiffness``, ``damping_ratio`` (arrays over
+    modes), implement :meth:`mode_shapes`, :meth:`mode_slopes` and the static
+    ``"beam"`` influence, and end their ``__init__`` with ``self._finish(name)``.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> b = SimplySupportedBeam(10.0, 1e8, 1e3, n_modes=2)
+    >>> isinstance(b, ct.StateSpace), b.input_labels, b.output_labels
+    (True, ['Q[0]', 'Q[1]'], ['q[0]', 'q[1]', 'q_dot[0]', 'q_dot[1]', 'deflection'])
+    >>> bool(np.allclose(abs(ct.poles(b).imag), np.repeat(b.circular_frequencies, 2)))
+    True
     """
 
     length: float
@@ -76,12 +102,28 @@ class Bridge:
         return np.array([self.length / 2])
 
     def mode_shapes(self, s) -> np.ndarray:  # pragma: no cover - abstract
-        """Mode shapes at span coordinate(s) ``s``: shape ``np.shape(s) + (n_modes,)``."""
+        """Mode shapes ``phi_j`` at span coordinate(s) ``s``: shape ``np.shape(s) + (n_modes,)``,
+        zero off the span."""
         raise NotImplementedError
 
     def mode_slopes(self, s) -> np.ndarray:  # pragma: no cover - abstract
         """Mode-shape slopes ``d phi_j / ds`` at ``s``, zero off the span."""
         raise NotImplementedError
+
+    def _system(self):
+        n = self.n_modes
+        M, C, K = self.modal_mass, self.modal_damping, self.modal_stiffness
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [np.diag(-K / M), np.diag(-C / M)]])
+        B = np.vstack([np.zeros((n, n)), np.diag(1 / M)])
+        pts = np.atleast_1d(self.output_points)
+        # w(x) = sum_j phi_j(x) q_j at the output points (DESIGN.md 2)
+        Cw = np.hstack([self.mode_shapes(pts), np.zeros((pts.size, n))])
+        idx = range(n)
+        return A, B, np.vstack([np.eye(2 * n), Cw]), np.zeros((2 * n + pts.size, n)), {
+            "inputs": [f"Q[{j}]" for j in idx],
+            "outputs": ([f"q[{j}]" for j in idx] + [f"q_dot[{j}]" for j in idx]
+                        + indexed("deflection", pts.size)),
+            "states": [f"eta[{j}]" for j in idx] + [f"eta_dot[{j}]" for j in idx]}
 
     def influence(self, load_at, at, static: str = "model") -> np.ndarray:
         """Static downward deflection at ``at`` per unit downward load at ``load_at`` (m/N).
@@ -120,28 +162,14 @@ class Bridge:
         return float(w) if np.ndim(w) == 0 else w
 
     def statespace(self, name: str = "bridge") -> ct.StateSpace:
-        """The modal equations as a python-control system.
+        """Deprecated: the bridge is a ``control.StateSpace`` itself.
 
-        Inputs ``Q[j]`` (modal forces, N), outputs ``q[j]`` and ``q_dot[j]``
-        (modal displacements and velocities), states ``eta[j]``, ``eta_dot[j]``
-        (the same quantities; the names differ so that ``to_pandas()`` keeps both).
-
-        Examples
-        --------
-        >>> sys = SimplySupportedBeam(10.0, 1e8, 1e3, n_modes=2).statespace()
-        >>> sys.input_labels, sys.output_labels[:2]
-        (['Q[0]', 'Q[1]'], ['q[0]', 'q[1]'])
+        Returns a copy named ``name`` (python-control's ``copy(name=...)``).
         """
-        n = self.n_modes
-        M, C, K = self.modal_mass, self.modal_damping, self.modal_stiffness
-        A = np.block([[np.zeros((n, n)), np.eye(n)], [np.diag(-K / M), np.diag(-C / M)]])
-        B = np.vstack([np.zeros((n, n)), np.diag(1 / M)])
-        idx = range(n)
-        return ct.ss(A, B, np.eye(2 * n), np.zeros((2 * n, n)),
-                     inputs=[f"Q[{j}]" for j in idx],
-                     outputs=[f"q[{j}]" for j in idx] + [f"q_dot[{j}]" for j in idx],
-                     states=[f"eta[{j}]" for j in idx] + [f"eta_dot[{j}]" for j in idx],
-                     name=name)
+        warnings.warn("Bridge.statespace() is deprecated: a bridge is a control.StateSpace "
+                      "itself (use it directly, or bridge.copy(name=...))",
+                      DeprecationWarning, stacklevel=2)
+        return self.copy(name=name)
 
 
 class SimplySupportedBeam(Bridge):
@@ -162,6 +190,8 @@ class SimplySupportedBeam(Bridge):
         Modal damping ratio(s) in ``[0, 1)``.
     n_modes : int, optional
         Number of modes, >= 1.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
 
     Examples
     --------
@@ -174,7 +204,8 @@ class SimplySupportedBeam(Bridge):
     3.0
     """
 
-    def __init__(self, length, EI, mass_per_length, damping_ratio=0.0, n_modes=1):
+    def __init__(self, length, EI, mass_per_length, damping_ratio=0.0, n_modes=1, *,
+                 name=None):
         self.length = check.positive("length", length)
         self.EI = check.positive("EI", EI)
         self.mass_per_length = check.positive("mass_per_length", mass_per_length)
@@ -184,6 +215,7 @@ class SimplySupportedBeam(Bridge):
         self.modal_mass = np.full(n, self.mass_per_length * L / 2)
         self.modal_stiffness = self.EI * (j * np.pi) ** 4 / (2 * L**3)
         self.damping_ratio = _damping_ratios(damping_ratio, n)
+        self._finish(name)
 
     @property
     def mass(self) -> float:
@@ -197,11 +229,11 @@ class SimplySupportedBeam(Bridge):
 
     @classmethod
     def from_frequency(cls, length, frequency, mass=None, mass_per_length=None,
-                       damping_ratio=0.0, n_modes=1) -> SimplySupportedBeam:
+                       damping_ratio=0.0, n_modes=1, **system) -> SimplySupportedBeam:
         """A beam with first frequency ``frequency`` (Hz) and a total or distributed mass.
 
         ``EI = mbar (2 pi f L^2 / pi^2)^2``. Give exactly one of ``mass`` (kg)
-        and ``mass_per_length`` (kg/m).
+        and ``mass_per_length`` (kg/m); ``system`` takes the constructor's ``name=``.
 
         Examples
         --------
@@ -216,11 +248,11 @@ class SimplySupportedBeam(Bridge):
         mbar = (check.positive("mass", mass) / length if mass is not None
                 else check.positive("mass_per_length", mass_per_length))
         EI = mbar * (2 * np.pi * frequency * length**2 / np.pi**2) ** 2
-        return cls(length, EI, mbar, damping_ratio=damping_ratio, n_modes=n_modes)
+        return cls(length, EI, mbar, damping_ratio=damping_ratio, n_modes=n_modes, **system)
 
     @classmethod
     def from_midspan_stiffness(cls, length, frequency, stiffness, calibration="beam",
-                               stiffness_factor=1.0, damping_ratio=0.0, n_modes=1
+                               stiffness_factor=1.0, damping_ratio=0.0, n_modes=1, **system
                                ) -> SimplySupportedBeam:
         """The equivalent beam of a measured bridge: midspan point stiffness and first frequency.
 
@@ -246,6 +278,8 @@ class SimplySupportedBeam(Bridge):
         calibration : {"beam", "mode"}
         stiffness_factor : float, optional
             Multiplies ``stiffness`` (the notes' 1.04, 1.12, 4.07...).
+        damping_ratio, n_modes, **system
+            As in the constructor (``system``: ``name=``).
 
         Examples
         --------
@@ -255,7 +289,7 @@ class SimplySupportedBeam(Bridge):
         """
         EI, mbar = beam_from_midspan_stiffness(length, frequency, stiffness, calibration,
                                                stiffness_factor)
-        return cls(length, EI, mbar, damping_ratio=damping_ratio, n_modes=n_modes)
+        return cls(length, EI, mbar, damping_ratio=damping_ratio, n_modes=n_modes, **system)
 
     def mode_shapes(self, s) -> np.ndarray:
         s = np.asarray(s, dtype=float)[..., None]
@@ -313,6 +347,12 @@ class LumpedBridge(Bridge):
         Length over which the vehicle loads it (m), > 0.
     damping_ratio : float, optional
         In ``[0, 1)``.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
+
+    Notes
+    -----
+    Its ``deflection`` output is the mass's displacement, ``q[0]``.
 
     Examples
     --------
@@ -321,13 +361,14 @@ class LumpedBridge(Bridge):
     3.1831
     """
 
-    def __init__(self, mass, stiffness, length, damping_ratio=0.0):
+    def __init__(self, mass, stiffness, length, damping_ratio=0.0, *, name=None):
         self.mass = check.positive("mass", mass)
         self.stiffness = check.positive("stiffness", stiffness)
         self.length = check.positive("length", length)
         self.modal_mass = np.array([self.mass])
         self.modal_stiffness = np.array([self.stiffness])
         self.damping_ratio = _damping_ratios(damping_ratio, 1)
+        self._finish(name)
 
     def __repr__(self) -> str:
         return (f"LumpedBridge(mass={self.mass:.6g}, stiffness={self.stiffness:.6g}, "
@@ -424,6 +465,8 @@ class ContinuousBeam(Bridge):
         ``a1 = 2 zeta / (w_a + w_b)`` (Chopra, *Dynamics of Structures*, sec. 11.4).
         Rayleigh damping is classical, so each mode keeps its own ratio
         ``zeta_j = a0 / (2 w_j) + a1 w_j / 2``. Give it or ``damping_ratio``, not both.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
 
     Notes
     -----
@@ -445,7 +488,7 @@ class ContinuousBeam(Bridge):
     """
 
     def __init__(self, span_lengths, EI, mass_per_length, supports="pinned", damping_ratio=0.0,
-                 n_modes=None, elements_per_span=32, rayleigh=None):
+                 n_modes=None, elements_per_span=32, rayleigh=None, *, name=None):
         spans = check.finite_array("span_lengths", span_lengths, min_size=1)
         if spans.ndim != 1:
             raise ValueError(f"span_lengths must be 1-dimensional, got shape {spans.shape}")
@@ -468,14 +511,24 @@ class ContinuousBeam(Bridge):
                              f"{self.elements_per_span} elements per span), got {n}")
         self._modes(n)
         self.rayleigh = None
+        self._rayleigh_spec = None  # as given, for replace()
         if rayleigh is not None:
             if np.any(np.asarray(damping_ratio, float) != 0):
                 raise ValueError("give damping_ratio or rayleigh=(zeta, f_a, f_b), not both")
             self.rayleigh = self._rayleigh_coefficients(rayleigh)
+            self._rayleigh_spec = tuple(float(r) for r in rayleigh)
             a0, a1 = self.rayleigh
             w = self.circular_frequencies
             damping_ratio = a0 / (2 * w) + a1 * w / 2
         self.damping_ratio = _damping_ratios(damping_ratio, n)
+        self._finish(name)
+
+    def _arguments(self) -> dict:
+        args = super()._arguments()
+        if self.rayleigh is not None:
+            # the ratios came from the Rayleigh coefficients: give those, not both
+            args.update(damping_ratio=0.0, rayleigh=self._rayleigh_spec)
+        return args
 
     @classmethod
     def from_midspan_stiffness(cls, span_lengths, frequency, stiffness, calibration="beam",

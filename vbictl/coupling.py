@@ -1,7 +1,8 @@
 """The time-varying coupling of a bridge and a vehicle as a python-control system.
 
-:func:`interconnect` joins ``bridge.statespace()`` and ``vehicle.statespace()``
-through two static, time-varying ``control.nlsys`` blocks (DESIGN.md 3):
+:func:`interconnect` joins the bridge and the vehicle -- both ``control.StateSpace``
+systems themselves, the vehicle in its ``inputs=("zc", "zc_dot")`` form -- through two
+static, time-varying ``control.nlsys`` blocks (DESIGN.md 3):
 
 ``kinematics``
     ``(r, r_dot, q, q_dot) -> (zc, zc_dot)``: the contact point rides the
@@ -12,6 +13,10 @@ through two static, time-varying ``control.nlsys`` blocks (DESIGN.md 3):
     ``road_force -> (Q, contact_force)``: the axle force, weight included,
     distributed to the modes, ``Q_j = phi_j(s) (f - W)``, and the tyre force
     ``W - f``.
+
+The vehicle takes the elevation and its rate as two inputs here because the bridge
+supplies both without differentiating anything (``q_dot`` is a bridge state), and its
+states are then the engine's, measured from static equilibrium.
 
 Kinematics and load are separate blocks on purpose: one block carrying both
 would close a static loop through the vehicle's feed-through, which python-control
@@ -26,7 +31,9 @@ import control as ct
 import numpy as np
 
 from . import _validation as check
-from .simulate import _check_models, _indexed
+from ._lti import indexed as _indexed
+from .simulate import _check_models
+from .vehicles import PAIR_INPUTS
 
 __all__ = ["interconnect"]
 
@@ -39,6 +46,9 @@ def interconnect(bridge, vehicle, speed, bridge_start=0.0, output_points=None,
     ----------
     bridge : Bridge
     vehicle : Vehicle
+        Any vehicle, in either input form: the coupled system uses its
+        ``inputs=("zc", "zc_dot")`` form (:class:`~vbictl.Vehicle`), whose states are
+        measured from static equilibrium.
     speed : float
         Vehicle speed (m/s), > 0; the front axle is at station 0 at ``t = 0``.
     bridge_start : float
@@ -97,8 +107,9 @@ def interconnect(bridge, vehicle, speed, bridge_start=0.0, output_points=None,
         return np.concatenate([phi.T @ (u - weights), weights - u])
 
     blocks = [
-        bridge.statespace("bridge"),
-        vehicle.statespace("vehicle"),
+        # copies under fixed names: the interconnected system's state names follow them
+        bridge.copy(name="bridge"),
+        vehicle.replace(inputs=PAIR_INPUTS, name="vehicle"),
         ct.nlsys(None, kinematics, inputs=r + rd + q_names + qd_names, outputs=zc + zcd,
                  name="kinematics"),
         ct.nlsys(None, load, inputs=forces,
@@ -112,7 +123,10 @@ def interconnect(bridge, vehicle, speed, bridge_start=0.0, output_points=None,
     outlist = ([f"deflection.{o}" for o in _indexed("deflection", len(pts))]
                + [f"load.{c}" for c in _indexed("contact_force", na)]
                + [f"vehicle.{a}" for a in acc])
+    # The bridge's own deflection outputs are at its default stations; the deflection
+    # block serves any output_points, so those stay unconnected on purpose.
+    unused = [f"bridge.{o}" for o in blocks[0].output_labels if o.startswith("deflection")]
     return ct.interconnect(
-        blocks, inplist=r + rd, inputs=r + rd, outlist=outlist,
+        blocks, inplist=r + rd, inputs=r + rd, outlist=outlist, ignore_outputs=unused,
         outputs=(_indexed("deflection", len(pts)) + _indexed("contact_force", na)
                  + _indexed("vehicle_acceleration", n_acc)), name=name)

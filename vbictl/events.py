@@ -245,11 +245,13 @@ class _RigidRoad(Bridge):
     """
 
     def __init__(self, bridge: Bridge):
+        self.bridge = bridge
         self.length = bridge.length
         self.modal_mass = bridge.modal_mass
         self.modal_stiffness = bridge.modal_stiffness
         self.damping_ratio = bridge.damping_ratio
         self._output_points = bridge.output_points
+        self._finish(None)
 
     @property
     def output_points(self) -> np.ndarray:

@@ -41,6 +41,7 @@ import numpy as np
 import pandas as pd
 
 from . import _validation as check
+from ._lti import indexed
 from .units import kmh, parse_quantity
 
 __all__ = [
@@ -363,7 +364,7 @@ class SpatialFrequencyResponse(ct.FrequencyResponseData):
     Examples
     --------
     >>> from vbictl import GoldenCar
-    >>> h = spatial_frequency_response(GoldenCar().statespace(), [0.1, 0.5], speed=20.0)
+    >>> h = spatial_frequency_response(GoldenCar(), [0.1, 0.5], speed=20.0)
     >>> h.wavelengths.tolist(), h.frequencies.tolist(), h.omega.round(2).tolist()
     ([10.0, 2.0], [2.0, 10.0], [12.57, 62.83])
     """
@@ -414,23 +415,42 @@ def _signal_index(sys, names, kind: str) -> list[int]:
     return out
 
 
-def _elevation_inputs(sys, inputs) -> list[tuple[str, int, int | None]]:
-    """``(label, index, rate_index)`` per physical input; a rate partner is folded in."""
+def _elevation_of(label: str) -> str | None:
+    # "zc_dot" -> "zc", "zc_dot[1]" -> "zc[1]"; None for a label that is not a rate.
+    match = re.fullmatch(r"(.*?)_dot(\[\d+\])?", label)
+    return None if match is None else f"{match.group(1)}{match.group(2) or ''}"
+
+
+def _elevation_inputs(sys, inputs) -> list[tuple[str, int | None, int | None]]:
+    """``(label, index, rate_index)`` per physical input; a rate partner is folded in.
+
+    A rate whose elevation is not an input (a vehicle's default ``zc_dot``) is the
+    elevation's derivative alone: ``index`` is None, and its elevation's name chooses it.
+    """
     labels = list(sys.input_labels)
-    chosen = _signal_index(sys, inputs, "inputs")
-    explicit = inputs is not None
-    out = []
-    for i in chosen:
+    lone = {_elevation_of(lab): k for k, lab in enumerate(labels)
+            if _elevation_of(lab) is not None and _elevation_of(lab) not in labels}
+
+    def physical(i, explicit):
         label = labels[i]
         partner = _rate_partner(label)
         if partner in labels:
-            out.append((label, i, labels.index(partner)))
-            continue
-        # With no explicit choice, a rate whose elevation is present is folded into it.
-        is_rate = re.fullmatch(r"(.*?)_dot(\[\d+\])?", label)
-        if not explicit and is_rate and f"{is_rate.group(1)}{is_rate.group(2) or ''}" in labels:
-            continue
-        out.append((label, i, None))
+            return [(label, i, labels.index(partner))]
+        elevation = _elevation_of(label)
+        if explicit or elevation is None:
+            return [(label, i, None)]
+        # With no explicit choice a rate is folded into its elevation, or stands for it.
+        return [(elevation, None, i)] if elevation in lone else []
+
+    if inputs is None:
+        return [p for i in range(len(labels)) for p in physical(i, False)]
+    names = [inputs] if isinstance(inputs, (str, int, np.integer)) else list(inputs)
+    out = []
+    for name in names:
+        if isinstance(name, str) and name in lone:
+            out.append((name, None, lone[name]))
+        else:
+            out += [p for i in _signal_index(sys, [name], "inputs") for p in physical(i, True)]
     return out
 
 
@@ -466,7 +486,7 @@ def _physical_response(sys, omega, inputs, outputs):
     H = H.reshape(sys.noutputs, sys.ninputs, omega.size)[out_idx]
     cols = []
     for _, i, j in pairs:
-        h = H[:, i, :]
+        h = H[:, i, :] if i is not None else 0.0
         if j is not None:
             # The rate input is d/dt of the elevation: jw times it (the issue's H_r + jw H_rdot).
             h = h + 1j * omega * H[:, j, :]
@@ -496,10 +516,12 @@ def spatial_frequency_response(sys, spatial_frequencies=None, *, speed: float,
     """Frequency response of a system driven by a road profile, against spatial frequency.
 
     The system is evaluated at ``omega = 2 pi v n``. An input ``x`` that has a rate partner
-    ``x_dot`` among the system's inputs (``zc``/``zc_dot`` of a vehicle, ``r``/``r_dot`` of
-    the coupled system, ``zc[i]``/``zc_dot[i]`` per axle) is the *elevation* of one signal
-    and its time derivative, so the physical response from the elevation is
-    ``H_x + j omega H_x_dot``; the returned system has the single input ``x``.
+    ``x_dot`` among the system's inputs (``zc``/``zc_dot`` of a vehicle made with
+    ``inputs=("zc", "zc_dot")``, ``r``/``r_dot`` of the coupled system, ``zc[i]``/
+    ``zc_dot[i]`` per axle) is the *elevation* of one signal and its time derivative, so
+    the physical response from the elevation is ``H_x + j omega H_x_dot``; the returned
+    system has the single input ``x``. A rate ``x_dot`` without its elevation (a vehicle's
+    default input ``zc_dot``) gives ``j omega H_x_dot``, also as input ``x``.
 
     Parameters
     ----------
@@ -511,8 +533,10 @@ def spatial_frequency_response(sys, spatial_frequencies=None, *, speed: float,
     speed : float
         Vehicle speed (m/s), > 0.
     inputs : str, int or list, optional
-        Inputs to keep (names or indices); a name with a ``_dot`` partner is folded with it.
-        Default: all inputs, each rate folded into its elevation.
+        Inputs to keep (names or indices); a name with a ``_dot`` partner is folded with it,
+        the name of a lone rate's elevation (``"zc"``) gives its response per elevation,
+        and a rate named explicitly (``"zc_dot"``) stays a rate.
+        Default: all inputs, each rate folded into (or standing for) its elevation.
     outputs : str, int or list, optional
         Outputs to keep. Default: all.
     wavelengths : array_like, optional
@@ -538,9 +562,9 @@ def spatial_frequency_response(sys, spatial_frequencies=None, *, speed: float,
 
     >>> import control as ct
     >>> from vbictl import SprungMass
-    >>> truck = SprungMass.from_frequency(1000.0, 2.0, 0.05)
-    >>> sys = truck.statespace()
-    >>> body = ct.ss(sys.A, sys.B, [[1.0, 0.0]], 0, inputs=sys.input_labels, outputs=["z"])
+    >>> truck = SprungMass.from_frequency(1000.0, 2.0, 0.05, inputs=("zc", "zc_dot"))
+    >>> body = ct.ss(truck.A, truck.B, [[1.0, 0.0]], 0, inputs=truck.input_labels,
+    ...              outputs=["z"])
     >>> resp = spatial_frequency_response(body, [2.0 / 20.0], speed=20.0)   # f = v n = 2 Hz
     >>> resp.input_labels, round(float(abs(resp.complex[0])), 2)
     (['zc'], 10.05)
@@ -561,8 +585,9 @@ def spatial_frequency_response(sys, spatial_frequencies=None, *, speed: float,
 def _golden_car_deflection() -> ct.StateSpace:
     from .vehicles import GoldenCar
 
-    car = GoldenCar().statespace(name="golden_car")
-    # Suspension deflection zu - zs; driven by the profile *slope* instead of elevation its
+    car = GoldenCar(name="golden_car")
+    # Suspension deflection zu - zs (in the rate form's states zu_rel - zs_rel: the road
+    # translation cancels); driven by the profile *slope* instead of elevation its
     # states become rates over V, so x3 - x1 of Sayers' slope-input model is
     # (zu' - zs') / V, and its gain per unit slope equals this deflection's gain per unit
     # elevation (the d/dx of both sides cancel).
@@ -620,15 +645,15 @@ def iri_gain(wavelength, *, moving_average: float = 0.0):
 
 
 def _contact_force_system(vehicle) -> ct.StateSpace:
-    sys = vehicle.statespace()
     na = vehicle.n_axles
     # The (compressive) tyre contact force is static - road_force (DESIGN.md 2): its
     # dynamic part is -road_force.
-    sign = np.ones((sys.noutputs, 1))
+    sign = np.ones((vehicle.noutputs, 1))
     sign[:na] = -1.0
-    outs = ["contact_force"] if na == 1 else [f"contact_force[{i}]" for i in range(na)]
-    return ct.ss(sys.A, sys.B, sign * sys.C, sign * sys.D, inputs=sys.input_labels,
-                 outputs=outs + ["acceleration"], name=sys.name)
+    return ct.ss(vehicle.A, vehicle.B, sign * vehicle.C, sign * vehicle.D,
+                 inputs=vehicle.input_labels,
+                 outputs=indexed("contact_force", na) + vehicle.output_labels[na:],
+                 name=vehicle.name)
 
 
 def vehicle_force_response(vehicle, speed: float, spatial_frequencies=None, *,
@@ -709,12 +734,11 @@ def bridge_receptance(bridge, position: float | None = None, omega=None, *,
     pos = L / 2 if position is None else check.in_range("position", position, 0.0, L,
                                                        closed_high=True)
     out = L / 2 if at is None else check.in_range("at", at, 0.0, L, closed_high=True)
-    ss = bridge.statespace()
     n = bridge.n_modes
-    B = ss.B @ bridge.mode_shapes(pos).reshape(n, 1)
+    B = bridge.B @ bridge.mode_shapes(pos).reshape(n, 1)
     C = np.hstack([bridge.mode_shapes(out).reshape(1, n), np.zeros((1, n))])
-    sys = ct.ss(ss.A, B, C, 0, inputs=["force"], outputs=["deflection"], states=ss.state_labels,
-                name="receptance")
+    sys = ct.ss(bridge.A, B, C, 0, inputs=["force"], outputs=["deflection"],
+                states=bridge.state_labels, name="receptance")
     if omega is None:
         return ct.frequency_response(sys)
     w = _positive_array("omega", np.atleast_1d(omega)).ravel()

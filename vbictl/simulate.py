@@ -29,6 +29,7 @@ import numpy as np
 
 from . import _engine
 from . import _validation as check
+from ._lti import indexed as _indexed
 from .bridges import Bridge, LumpedBridge, SimplySupportedBeam
 from .profiles import Profile
 from .vehicles import Vehicle
@@ -708,10 +709,6 @@ def _left_limits(lm, block, accel, speed, y, phi_end, dphi_end, r_end, g_end):
     na = lm.static_load.size
     f = u @ block[-na:].T
     return lm.static_load - f, u @ accel.T
-
-
-def _indexed(name, count):
-    return [name] if count == 1 else [f"{name}[{i}]" for i in range(count)]
 
 
 def _labels(bridge, vehicle, pts):

@@ -32,6 +32,7 @@ Parameters a :class:`Scenario` understands (SI units):
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import itertools
 import json
@@ -168,11 +169,10 @@ class Scenario:
             raise ValueError(f"unknown scenario parameter(s) {sorted(unknown)}; "
                              f"known: {', '.join(self.parameters())}")
         p = replace(self, **params) if params else self
-        bridge = SimplySupportedBeam.from_frequency(
-            p.span, p.bridge_frequency, mass=p.bridge_mass, damping_ratio=p.bridge_damping,
-            n_modes=int(p.n_modes))
-        vehicle = SprungMass.from_frequency(p.vehicle_mass, p.vehicle_frequency,
-                                            p.vehicle_damping)
+        bridge = _bridge(float(p.span), float(p.bridge_frequency), float(p.bridge_mass),
+                         float(p.bridge_damping), int(p.n_modes))
+        vehicle = _vehicle(float(p.vehicle_mass), float(p.vehicle_frequency),
+                           float(p.vehicle_damping))
         return bridge, vehicle, self._profile(p), float(p.speed), float(p.approach)
 
     def _profile(self, p):
@@ -206,6 +206,19 @@ class Scenario:
         raw = iso8608_profile(length, p.profile_dx, gd0=1e-4, waviness=p.waviness, seed=rng,
                               name=f"ISO 8608 w={p.waviness:g} #{p.realisation}")
         return scale_to_iri(raw, p.iri, unit=p.iri_unit)
+
+
+# Models are immutable, so the cells of a sweep that share a bridge or a vehicle share one
+# object: building them was a third of a sweep's time, and a grid repeats each many times.
+@functools.lru_cache(maxsize=4096)
+def _bridge(span, frequency, mass, damping, n_modes):
+    return SimplySupportedBeam.from_frequency(span, frequency, mass=mass, damping_ratio=damping,
+                                              n_modes=n_modes)
+
+
+@functools.lru_cache(maxsize=4096)
+def _vehicle(mass, frequency, damping):
+    return SprungMass.from_frequency(mass, frequency, damping)
 
 
 # --------------------------------------------------------------------------- sweeps

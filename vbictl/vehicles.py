@@ -1,9 +1,11 @@
 """Vehicle models: physical parameters, derived quantities and python-control systems.
 
-Every vehicle is a linear system driven, at each axle ``i``, by the elevation
-``zc[i]`` of its contact point and the rate ``zc_dot[i]`` of that elevation.
-States are measured from static equilibrium (gravity balanced by the static
-spring deflection), so the systems are linear without offsets:
+Every vehicle is a linear ``control.StateSpace`` driven, at each axle ``i``, by the
+motion of its contact point: by default its vertical velocity ``zc_dot[i]``, or with
+``inputs=("zc", "zc_dot")`` by the elevation ``zc[i]`` and its rate together (the form
+the coupling and the engine use; see :class:`Vehicle`). States are measured from static
+equilibrium (gravity balanced by the static spring deflection), so the systems are
+linear without offsets:
 
 * ``road_force[i]`` is the *dynamic* upward force of axle ``i`` on the road,
   the deviation from static; the full upward force is
@@ -19,6 +21,7 @@ engine work with any of them.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import control as ct
@@ -26,6 +29,7 @@ import numpy as np
 import scipy.linalg
 
 from . import _validation as check
+from ._lti import LTIModel, indexed
 from .units import g as _g
 
 __all__ = [
@@ -74,14 +78,75 @@ class LinearVehicleModel:
     state_names: tuple[str, ...]
 
 
-class Vehicle:
+#: The two input forms of a vehicle system (``inputs=``), before axle indexing.
+RATE_INPUTS = ("zc_dot",)
+PAIR_INPUTS = ("zc", "zc_dot")
+
+
+def _input_form(inputs) -> tuple[str, ...]:
+    form = (inputs,) if isinstance(inputs, str) else tuple(inputs)
+    if form not in (RATE_INPUTS, PAIR_INPUTS):
+        raise ValueError("inputs must be 'zc_dot' (the contact point's vertical velocity, one "
+                         "physical input per axle) or ('zc', 'zc_dot') (elevation and rate, "
+                         f"the form vbictl.interconnect uses); got {inputs!r}")
+    return form
+
+
+class Vehicle(LTIModel):
     """Base class of vehicles: a linear model plus axle geometry.
 
-    Subclasses implement :meth:`linear_model` and :meth:`equilibrium_state`.
+    A vehicle **is** a ``control.StateSpace`` driven at each axle ``i`` by its contact
+    point, with outputs
+
+    * ``road_force`` (``road_force[i]`` per axle): the dynamic upward force on the road
+      (N), from static;
+    * ``acceleration`` (``acceleration[k]`` per body of a :class:`VehicleGroup`): the
+      body's vertical acceleration (m/s^2).
+
+    Its inputs take one of two forms, chosen with ``inputs=`` when it is made:
+
+    ``inputs="zc_dot"`` (the default)
+        The contact point's vertical velocity ``zc_dot`` (m/s), one input per axle: any
+        signal on it is a physical road (a step is a change of grade, an impulse of area
+        ``h`` a step of height ``h``; ``H_elevation = j omega H``). The elevation is
+        carried inside: the displacement states are measured from the static position on
+        the current road, ``z_rel = z - z_static(zc)`` (named ``<state>_rel``), as in the
+        textbook quarter car driven by road velocity, so no input derivative appears and
+        every output is proper. (Driven by the elevation alone, the road force of a
+        damper on the contact point, ``c zc'``, would be improper.)
+    ``inputs=("zc", "zc_dot")``
+        The elevation ``zc`` (m) and its rate ``zc_dot`` together (``zc[i]``, ...,
+        ``zc_dot[i]``, ...), states from static equilibrium: the matrices of
+        :meth:`linear_model`, and the form :func:`vbictl.interconnect` and the
+        crossing engine use (the bridge supplies both signals, the rate with its
+        convective term). The two must describe one motion: ``zc_dot = d zc / dt``.
+
+    Both forms have the same poles and the same response to a road;
+    :func:`vbictl.spatial_frequency_response` folds either into the response per unit
+    elevation. Parameters are read-only attributes and the only source of the
+    matrices; a changed vehicle is a new one (:meth:`replace`).
+
+    Subclasses implement :meth:`linear_model` and :meth:`equilibrium_state` and end
+    their ``__init__`` with ``self._finish(inputs, name)``.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> truck = SprungMass(1000.0, 4e5, 2e3)
+    >>> isinstance(truck, ct.StateSpace), truck.input_labels, truck.output_labels
+    (True, ['zc_dot'], ['road_force', 'acceleration'])
+    >>> truck.replace(inputs=("zc", "zc_dot")).input_labels
+    ['zc', 'zc_dot']
     """
 
     #: Distance of each axle behind the vehicle's reference (front) point (m).
     axle_offsets: np.ndarray = np.zeros(1)
+
+    _ARGUMENT_ATTRIBUTES = {**LTIModel._ARGUMENT_ATTRIBUTES, "inputs": "input_form"}
+
+    def _finish(self, inputs, name) -> None:
+        self.input_form = _input_form(inputs)
+        super()._finish(name)
 
     @property
     def n_axles(self) -> int:
@@ -125,36 +190,53 @@ class Vehicle:
     def _undamped_A(self) -> np.ndarray:
         return self.linear_model().A
 
-    def statespace(self, name: str = "vehicle") -> ct.StateSpace:
-        """The vehicle on a given contact-point motion, as a python-control system.
+    def _road_translation(self, lm: LinearVehicleModel) -> np.ndarray:
+        """``E`` (states x axles): the static state on a road raised by 1 m under each axle.
 
-        Inputs ``zc``, ``zc_dot`` (indexed ``zc[i]``, ``zc_dot[i]`` for several
-        axles), outputs ``road_force`` (dynamic, upward on the road, N) and
-        ``acceleration`` (body, m/s^2), states from :attr:`LinearVehicleModel.state_names`.
-
-        Examples
-        --------
-        >>> from vbictl import SprungMass
-        >>> sys = SprungMass(1000.0, 4e5, 2e3).statespace()
-        >>> sys.input_labels, sys.output_labels
-        (['zc', 'zc_dot'], ['road_force', 'acceleration'])
+        Raising the road moves the vehicle rigidly with no dynamic force:
+        ``A E + Bz = 0`` and ``C E + Dz = 0``. So ``x_rel = x - E zc`` obeys
+        ``x_rel' = A x_rel + (Bzd - E) zc_dot`` with outputs ``C x_rel + Dzd zc_dot``:
+        the rate form, exactly.
         """
+        na = self.n_axles
+        unit = np.eye(na)
+        E = np.column_stack([self.equilibrium_state(unit[i], np.zeros(na)) for i in range(na)])
+        C, Dz = np.vstack([lm.Cf, lm.Ca]), np.vstack([lm.Dfz, lm.Daz])
+        residual = max(np.max(np.abs(lm.A @ E + lm.Bz), initial=0.0),
+                       np.max(np.abs(C @ E + Dz), initial=0.0))
+        scale = max(np.max(np.abs(lm.A), initial=0.0), np.max(np.abs(C), initial=0.0), 1.0)
+        if residual > 1e-9 * scale * max(1.0, np.max(np.abs(E), initial=0.0)):
+            raise ValueError(f"{type(self).__name__} cannot be driven by inputs='zc_dot': a "
+                             "road raised by a constant must move it rigidly without dynamic "
+                             "force (A E + Bz = 0, C E + Dz = 0); use inputs=('zc', 'zc_dot')")
+        return E
+
+    def _system(self):
         lm = self.linear_model()
         na = self.n_axles
-        if na == 1:
-            inputs = ["zc", "zc_dot"]
-            forces = ["road_force"]
-        else:
-            inputs = [f"zc[{i}]" for i in range(na)] + [f"zc_dot[{i}]" for i in range(na)]
-            forces = [f"road_force[{i}]" for i in range(na)]
-        B = np.hstack([lm.Bz, lm.Bzd])
         C = np.vstack([lm.Cf, lm.Ca])
-        D = np.vstack([np.hstack([lm.Dfz, lm.Dfzd]), np.hstack([lm.Daz, lm.Dazd])])
-        n_acc = lm.Ca.shape[0]
-        accel = (["acceleration"] if n_acc == 1
-                 else [f"acceleration[{i}]" for i in range(n_acc)])
-        return ct.ss(lm.A, B, C, D, inputs=inputs, outputs=forces + accel,
-                     states=list(lm.state_names), name=name)
+        outputs = indexed("road_force", na) + indexed("acceleration", lm.Ca.shape[0])
+        if self.input_form == PAIR_INPUTS:
+            B = np.hstack([lm.Bz, lm.Bzd])
+            D = np.vstack([np.hstack([lm.Dfz, lm.Dfzd]), np.hstack([lm.Daz, lm.Dazd])])
+            return lm.A, B, C, D, {"inputs": indexed("zc", na) + indexed("zc_dot", na),
+                                   "outputs": outputs, "states": list(lm.state_names)}
+        E = self._road_translation(lm)
+        states = [f"{s}_rel" if np.any(E[i]) else s for i, s in enumerate(lm.state_names)]
+        return lm.A, lm.Bzd - E, C, np.vstack([lm.Dfzd, lm.Dazd]), {
+            "inputs": indexed("zc_dot", na), "outputs": outputs, "states": states}
+
+    def statespace(self, name: str = "vehicle") -> ct.StateSpace:
+        """Deprecated: the vehicle is a ``control.StateSpace`` itself.
+
+        Returns the vehicle in the form this method always gave, inputs
+        ``("zc", "zc_dot")``, named ``name``: ``vehicle.replace(inputs=("zc", "zc_dot"),
+        name=name)``.
+        """
+        warnings.warn("Vehicle.statespace() is deprecated: a vehicle is a control.StateSpace "
+                      "itself (use it directly, or .replace(inputs=('zc', 'zc_dot')) for the "
+                      "elevation-and-rate form this returned)", DeprecationWarning, stacklevel=2)
+        return self.replace(inputs=PAIR_INPUTS, name=name)
 
 
 class SprungMass(Vehicle):
@@ -168,6 +250,11 @@ class SprungMass(Vehicle):
         Suspension stiffness (N/m), > 0.
     damping : float
         Suspension damping coefficient (N s/m), >= 0.
+    inputs : {"zc_dot", ("zc", "zc_dot")}, optional
+        The input form of the system (see :class:`Vehicle`): the contact point's
+        vertical velocity (default), or its elevation and rate together.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
 
     Notes
     -----
@@ -185,28 +272,35 @@ class SprungMass(Vehicle):
     3.2
     """
 
-    def __init__(self, mass, stiffness, damping):
+    def __init__(self, mass, stiffness, damping, *, inputs="zc_dot", name=None):
         self.mass = check.positive("mass", mass)
         self.stiffness = check.positive("stiffness", stiffness)
         self.damping = check.nonnegative("damping", damping)
         self.axle_offsets = np.zeros(1)
+        self._finish(inputs, name)
 
     @classmethod
-    def from_frequency(cls, mass, frequency, damping_ratio=0.0) -> SprungMass:
-        """A sprung mass with natural frequency ``frequency`` (Hz) and a damping ratio."""
+    def from_frequency(cls, mass, frequency, damping_ratio=0.0, **system) -> SprungMass:
+        """A sprung mass with natural frequency ``frequency`` (Hz) and a damping ratio.
+
+        ``system`` takes the constructor's ``inputs=`` and ``name=``.
+        """
         mass = check.positive("mass", mass)
         frequency = check.positive("frequency", frequency)
         zeta = check.nonnegative("damping_ratio", damping_ratio)
         k = mass * (2 * np.pi * frequency) ** 2
-        return cls(mass, k, 2 * zeta * np.sqrt(k * mass))
+        return cls(mass, k, 2 * zeta * np.sqrt(k * mass), **system)
 
     @classmethod
-    def from_damping_ratio(cls, mass, stiffness, damping_ratio=0.0) -> SprungMass:
-        """A sprung mass given its stiffness (N/m) and damping ratio (``c = 2 zeta sqrt(k m)``)."""
+    def from_damping_ratio(cls, mass, stiffness, damping_ratio=0.0, **system) -> SprungMass:
+        """A sprung mass given its stiffness (N/m) and damping ratio (``c = 2 zeta sqrt(k m)``).
+
+        ``system`` takes the constructor's ``inputs=`` and ``name=``.
+        """
         mass = check.positive("mass", mass)
         stiffness = check.positive("stiffness", stiffness)
         zeta = check.nonnegative("damping_ratio", damping_ratio)
-        return cls(mass, stiffness, 2 * zeta * np.sqrt(stiffness * mass))
+        return cls(mass, stiffness, 2 * zeta * np.sqrt(stiffness * mass), **system)
 
     @property
     def damping_ratio(self) -> float:
@@ -243,6 +337,11 @@ class MovingForce(Vehicle):
     ----------
     force : float
         Magnitude of the downward force (N), > 0.
+    inputs : {"zc_dot", ("zc", "zc_dot")}, optional
+        The input form of the system (see :class:`Vehicle`): the contact point's
+        vertical velocity (default), or its elevation and rate together.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
 
     Examples
     --------
@@ -250,9 +349,10 @@ class MovingForce(Vehicle):
     100000.0
     """
 
-    def __init__(self, force):
+    def __init__(self, force, *, inputs="zc_dot", name=None):
         self.force = check.positive("force", force)
         self.axle_offsets = np.zeros(1)
+        self._finish(inputs, name)
 
     def __repr__(self) -> str:
         return f"MovingForce(force={self.force:.6g})"
@@ -283,6 +383,11 @@ class QuarterCar(Vehicle):
         (N/m), > 0.
     tire_damping : float, optional
         (N s/m), >= 0; zero in the golden car.
+    inputs : {"zc_dot", ("zc", "zc_dot")}, optional
+        The input form of the system (see :class:`Vehicle`): the contact point's
+        vertical velocity (default), or its elevation and rate together.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
 
     Notes
     -----
@@ -298,7 +403,7 @@ class QuarterCar(Vehicle):
     """
 
     def __init__(self, sprung_mass, unsprung_mass, suspension_stiffness, suspension_damping,
-                 tire_stiffness, tire_damping=0.0):
+                 tire_stiffness, tire_damping=0.0, *, inputs="zc_dot", name=None):
         self.sprung_mass = check.positive("sprung_mass", sprung_mass)
         self.unsprung_mass = check.positive("unsprung_mass", unsprung_mass)
         self.suspension_stiffness = check.positive("suspension_stiffness", suspension_stiffness)
@@ -306,6 +411,7 @@ class QuarterCar(Vehicle):
         self.tire_stiffness = check.positive("tire_stiffness", tire_stiffness)
         self.tire_damping = check.nonnegative("tire_damping", tire_damping)
         self.axle_offsets = np.zeros(1)
+        self._finish(inputs, name)
 
     def __repr__(self) -> str:
         return (f"{type(self).__name__}(sprung_mass={self.sprung_mass:.6g}, "
@@ -357,6 +463,11 @@ class GoldenCar(QuarterCar):
     ----------
     sprung_mass : float, optional
         (kg), > 0. Default 1 kg (the per-unit car of the IRI definition).
+    inputs : {"zc_dot", ("zc", "zc_dot")}, optional
+        The input form of the system (see :class:`Vehicle`): the contact point's
+        vertical velocity (default), or its elevation and rate together.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
 
     Examples
     --------
@@ -364,10 +475,11 @@ class GoldenCar(QuarterCar):
     [1.208, 11.005]
     """
 
-    def __init__(self, sprung_mass=1.0):
+    def __init__(self, sprung_mass=1.0, *, inputs="zc_dot", name=None):
         ms = check.positive("sprung_mass", sprung_mass)
         p = GOLDEN_CAR
-        super().__init__(ms, p["mu"] * ms, p["k2"] * ms, p["c"] * ms, p["k1"] * ms)
+        super().__init__(ms, p["mu"] * ms, p["k2"] * ms, p["c"] * ms, p["k1"] * ms,
+                         inputs=inputs, name=name)
 
     def __repr__(self) -> str:
         return f"GoldenCar(sprung_mass={self.sprung_mass:.6g})"
@@ -390,6 +502,11 @@ class TwoAxleTruck(Vehicle):
         Suspension stiffness of each axle (N/m), > 0.
     front_damping, rear_damping : float
         Suspension damping of each axle (N s/m), >= 0.
+    inputs : {"zc_dot", ("zc", "zc_dot")}, optional
+        The input form of the system (see :class:`Vehicle`): the contact point's
+        vertical velocity (default), or its elevation and rate together.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
 
     Notes
     -----
@@ -415,7 +532,7 @@ class TwoAxleTruck(Vehicle):
     """
 
     def __init__(self, mass, pitch_inertia, wheelbase, cg_from_front, front_stiffness,
-                 front_damping, rear_stiffness, rear_damping):
+                 front_damping, rear_stiffness, rear_damping, *, inputs="zc_dot", name=None):
         self.mass = check.positive("mass", mass)
         self.pitch_inertia = check.positive("pitch_inertia", pitch_inertia)
         self.wheelbase = check.positive("wheelbase", wheelbase)
@@ -426,6 +543,17 @@ class TwoAxleTruck(Vehicle):
         self.damping = np.array([check.nonnegative("front_damping", front_damping),
                                  check.nonnegative("rear_damping", rear_damping)])
         self.axle_offsets = np.array([0.0, self.wheelbase])
+        self._finish(inputs, name)
+
+    # the constructor's per-axle arguments, from the (front, rear) arrays
+    front_stiffness = property(lambda self: float(self.stiffness[0]),
+                               doc="Front suspension stiffness (N/m).")
+    rear_stiffness = property(lambda self: float(self.stiffness[1]),
+                              doc="Rear suspension stiffness (N/m).")
+    front_damping = property(lambda self: float(self.damping[0]),
+                             doc="Front suspension damping (N s/m).")
+    rear_damping = property(lambda self: float(self.damping[1]),
+                            doc="Rear suspension damping (N s/m).")
 
     def __repr__(self) -> str:
         return (f"TwoAxleTruck(mass={self.mass:.6g}, pitch_inertia={self.pitch_inertia:.6g}, "
@@ -504,6 +632,11 @@ class VehicleGroup(Vehicle):
     speed_ratios : sequence of float, optional
         Each member's speed over the crossing speed (> 0; default all 1). Member
         ``k``'s front is at road station ``speed_ratios[k] v t - offsets[k]``.
+    inputs : {"zc_dot", ("zc", "zc_dot")}, optional
+        The input form of the system (see :class:`Vehicle`): the contact point's
+        vertical velocity (default), or its elevation and rate together.
+    name : str, optional
+        The system's name (python-control's; default a generic ``sys[k]``).
 
     Notes
     -----
@@ -523,7 +656,7 @@ class VehicleGroup(Vehicle):
     148066
     """
 
-    def __init__(self, vehicles, offsets, speed_ratios=None):
+    def __init__(self, vehicles, offsets, speed_ratios=None, *, inputs="zc_dot", name=None):
         vehicles = _vehicle_list("vehicles", vehicles)
 
         def per_vehicle(name, values, each):
@@ -546,6 +679,7 @@ class VehicleGroup(Vehicle):
         self._axle_ratios = np.concatenate(
             [r * np.asarray(v.axle_speed_ratios, float) for v, r in zip(vehicles, ratios)])
         self._model = self._combine([v.linear_model() for v in vehicles])
+        self._finish(inputs, name)
 
     def __repr__(self) -> str:
         extra = ("" if np.all(self.speed_ratios == 1)

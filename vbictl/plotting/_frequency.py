@@ -167,7 +167,7 @@ def response_psd_plot(result, *, outputs=None, ax=None, label: str | None = None
     >>> import vbictl as vb
     >>> from vbictl.plotting import response_psd_plot
     >>> car = vb.SprungMass.from_frequency(2e4, 3.0, 0.2)
-    >>> res = vb.response_psd(car.statespace(), lambda n: 1e-6 * (n / 0.1) ** -2, 20.0,
+    >>> res = vb.response_psd(car, lambda n: 1e-6 * (n / 0.1) ** -2, 20.0,
     ...                       outputs="road_force")
     >>> response_psd_plot(res).axes.shape
     (1, 1)
