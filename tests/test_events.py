@@ -3,6 +3,7 @@
 import re
 from pathlib import Path
 
+import control as ct
 import numpy as np
 import pandas as pd
 import pytest
@@ -357,10 +358,11 @@ def test_plots():
     import matplotlib.pyplot as plt
 
     res = decoupled_response(bridge(), truck(), None, speed=V)
-    fig = res.plot()
-    assert [len(a.lines) for a in fig.axes] == [2, 3]
+    cplt = res.plot()
+    assert isinstance(cplt, ct.ControlPlot)
+    assert [len(a.lines) for a in cplt.axes[:, 0]] == [2, 3]
     seq = event_sequence(bridge(), [truck(), truck()], None, V)
-    assert len(seq.plot().axes[0].lines) == 2
+    assert len(seq.plot().axes[0, 0].lines) == 2
     plt.close("all")
 
 

@@ -358,6 +358,42 @@ def test_spatial_bode_plot_axes_are_wavelength_and_forcing_frequency():
     plt.close("all")
 
 
+
+@pytest.mark.parametrize("hz", [False, True])
+def test_result_plot_is_python_controls_with_the_wavelength_on_top(hz):
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+    v = 20.0
+    h = fr.vehicle_force_response(_truck(), v)
+    # every FrequencyResponseData.plot / bode_plot keyword goes through
+    cplt = h.plot(Hz=hz, dB=True, deg=False, omega_limits=(1.0, 100.0), mark_frequencies=3.0)
+    assert isinstance(cplt, ct.ControlPlot) and cplt.axes.shape == (2, 1)
+    top = cplt.axes[0, 0].child_axes
+    assert len(top) == 1 and top[0].get_xlabel() == "wavelength at 20 m/s (m)"
+    # the top axis maps the bottom one through lambda = v / f
+    x = 2.0 if hz else 2 * np.pi * 2.0       # 2 Hz
+    forward, inverse = top[0]._functions
+    assert forward(x) == pytest.approx(v / 2.0) and inverse(v / 2.0) == pytest.approx(x)
+    marks = [ln.get_xdata()[0] for ln in cplt.axes[1, 0].get_lines()[1:]]
+    assert marks == [pytest.approx(3.0 if hz else 2 * np.pi * 3.0)]
+    plt.close("all")
+    assert h.plot(plot_phase=False).axes.shape == (1, 1)
+    plt.close("all")
+    assert isinstance(h.plot("nichols"), ct.ControlPlot)
+    plt.close("all")
+    with pytest.warns(UserWarning, match="imaginary"):  # python-control's, for an FRD
+        sv = h.plot("svplot", Hz=hz)
+    assert sv.axes[0, 0].child_axes[0].get_xlabel().startswith("wavelength")
+    plt.close("all")
+    with pytest.warns(UserWarning, match="encirclements"):  # python-control's, for an FRD
+        assert h.plot(plot_type="nyquist").axes.shape == (1, 1)
+    with pytest.raises(ValueError, match="plot_type must be one of"):
+        h.plot("polar")
+    with pytest.raises(ValueError, match="needs xaxis='frequency'"):
+        h.plot("nichols", xaxis="wavelength")
+    plt.close("all")
+
 def test_every_public_parameter_is_documented():
     import inspect
 

@@ -400,3 +400,22 @@ def test_slp_switch_is_restored(monkeypatch):
     monkeypatch.delattr(config, "SLP_VECTORIZE")
     with slp_vectorized():
         assert not hasattr(config, "SLP_VECTORIZE")
+
+
+def test_result_plot_shows_each_segment_and_the_index():
+    import matplotlib.pyplot as plt
+
+    p = sinusoid(0.002, 5.0, 260.0, 0.05)
+    res = iri(p, segment_length=100.0)
+    cplt = res.plot(distance_unit="ft")
+    assert isinstance(cplt, ct.ControlPlot) and cplt.axes.shape == (1, 1)
+    steps, overall = cplt.lines[0, 0]
+    seg = res.segments
+    # one level per segment from its start to its end (a step drawn "post")
+    np.testing.assert_allclose(steps.get_xdata(), np.r_[seg["start"], seg["end"].iloc[-1]] / ft)
+    np.testing.assert_allclose(steps.get_ydata()[:-1], seg["iri"])
+    assert overall.get_ydata().tolist() == [res.value, res.value]
+    assert cplt.axes[0, 0].get_ylabel() == "IRI (m/km)"
+    both = mri(p, p.scale(1.5), segment_length=100.0).plot()
+    assert len(both.lines[0, 0]) == 4          # MRI, left, right, overall
+    plt.close("all")

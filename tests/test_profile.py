@@ -121,3 +121,24 @@ def test_extend_adds_flat_road_and_says_so():
     assert p.extend().elevation.tolist() == p.elevation.tolist()
     with pytest.raises(ValueError, match="after"):
         p.extend(after=-1.0)
+
+
+def test_plot_is_a_control_plot_in_the_units_asked():
+    import control as ct
+    import matplotlib.pyplot as plt
+
+    from vbictl.units import ft, inch
+
+    p = Profile(0.01 * np.sin(np.arange(200) / 10.0), dx=0.1, start=1.0, name="L")
+    cplt = p.plot(distance_unit="ft", elevation_unit="in")
+    assert isinstance(cplt, ct.ControlPlot) and cplt.axes.shape == (1, 1)
+    (line,) = cplt.lines[0, 0]
+    np.testing.assert_allclose(line.get_xdata(), p.distance / ft)
+    np.testing.assert_allclose(line.get_ydata(), p.elevation / inch)
+    assert cplt.axes[0, 0].get_xlabel() == "distance (ft)"
+    # overlay a second profile on the same axes
+    again = p.scale(2.0).plot(ax=cplt.axes[0, 0], label="doubled")
+    assert again.figure is cplt.figure and len(cplt.axes[0, 0].lines) == 2
+    with pytest.raises(ValueError, match="distance_unit"):
+        p.plot(distance_unit="furlong")
+    plt.close("all")

@@ -228,8 +228,14 @@ def test_response_is_time_response_data_with_pandas_and_plot():
         assert col in df.columns
     assert resp.position[0] == 0 and resp.position[-1] == pytest.approx(L140)
     assert resp.final_state.shape == (4,)
-    fig = resp.plot()
-    assert len(fig.axes) == 3
+    cplt = resp.plot()
+    assert isinstance(cplt, ct.ControlPlot) and cplt.axes.shape == (3, 1)
+    assert [len(lines) for lines in cplt.lines[:, 0]] == [1, 1, 1]
+    again = resp.plot(ax=cplt.axes, label="again")        # overlays, python-control style
+    assert again.figure is cplt.figure and len(cplt.axes[0, 0].lines) == 2
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
 
 
 def test_multi_event_continues_from_final_state():

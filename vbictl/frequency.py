@@ -359,7 +359,8 @@ class SpatialFrequencyResponse(ct.FrequencyResponseData):
     frequencies : numpy.ndarray
         ``v n`` (Hz).
 
-    :meth:`plot` draws it against wavelength (:func:`vbictl.plotting.spatial_bode_plot`).
+    :meth:`plot` draws it as python-control does, with the wavelength on a top axis
+    (:func:`vbictl.plotting.spatial_response_plot`).
 
     Examples
     --------
@@ -381,11 +382,14 @@ class SpatialFrequencyResponse(ct.FrequencyResponseData):
         """Temporal frequencies ``v n`` (Hz)."""
         return self.speed * self.spatial_frequencies
 
-    def plot(self, *args, **kwargs):
-        """Bode plot against wavelength; see :func:`vbictl.plotting.spatial_bode_plot`."""
-        from .plotting import spatial_bode_plot
+    def plot(self, plot_type=None, *args, **kwargs):
+        """python-control's plot of the response -- every ``FrequencyResponseData.plot``
+        keyword, ``plot_type="nyquist"`` too -- with the wavelength on a top axis
+        (``xaxis="wavelength"`` puts it at the bottom); see
+        :func:`vbictl.plotting.spatial_response_plot`."""
+        from .plotting import spatial_response_plot
 
-        return spatial_bode_plot(self, *args, **kwargs)
+        return spatial_response_plot(self, plot_type, *args, **kwargs)
 
 
 def _rate_partner(label: str) -> str:

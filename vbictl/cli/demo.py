@@ -68,9 +68,9 @@ def run(args) -> int:
                     deflection_label="deflection (in)", force_unit=lbf,
                     force_label="contact force (lbf)", acceleration_unit=inch,
                     acceleration_label="vehicle acceleration (in/s²)")
-    fig = crossing_plot(rough, label="rough profile", **us_units)
-    crossing_plot(smooth, ax=fig.axes, label="smooth road", linestyle="--", **us_units)
+    cplt = crossing_plot(rough, label="rough profile", **us_units)
+    crossing_plot(smooth, ax=cplt.axes, label="smooth road", linestyle="--", **us_units)
     path = out / "crossing.png"
-    fig.savefig(path, dpi=120)
+    cplt.figure.savefig(path, dpi=120)
     print(f"\nfigure: {path}")
     return 0 if np.isfinite(rough.max_displacement) else 1

@@ -5,7 +5,7 @@ One private module per topic; everything public is re-exported here.
 
 from ._crossing import crossing_plot
 from ._events import decoupled_plot, sequence_plot
-from ._profiles import grind_plot, spectrum_plot, straightedge_plot
+from ._profiles import grind_plot, iri_plot, profile_plot, spectrum_plot, straightedge_plot
 from ._remedies import bridge_grind_plot
 from ._assess import assessment_figures, write_assessment_report
 from ._frequency import (
@@ -13,6 +13,7 @@ from ._frequency import (
     frequencies_along_span_plot,
     response_psd_plot,
     spatial_bode_plot,
+    spatial_response_plot,
 )
 
 __all__: list[str] = ["crossing_plot"]
@@ -21,8 +22,9 @@ __all__ += [
     "frequencies_along_span_plot",
     "response_psd_plot",
     "spatial_bode_plot",
+    "spatial_response_plot",
 ]
-__all__ += ["grind_plot", "spectrum_plot", "straightedge_plot"]
+__all__ += ["grind_plot", "iri_plot", "profile_plot", "spectrum_plot", "straightedge_plot"]
 __all__ += ["bridge_grind_plot"]
 __all__ += ["assessment_figures", "write_assessment_report"]
 __all__ += ["decoupled_plot", "sequence_plot"]

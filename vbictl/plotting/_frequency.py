@@ -1,8 +1,10 @@
 """Figures of the frequency-domain results (:mod:`vbictl.frequency`).
 
 Every function returns a :class:`control.ControlPlot`, like python-control's own
-``*_plot`` functions; :func:`spatial_bode_plot` is :func:`control.bode_plot` with the
-frequency axis relabelled as wavelength or spatial frequency.
+``*_plot`` functions. :func:`spatial_response_plot` (``SpatialFrequencyResponse.plot``) is
+python-control's own plot of the response with the wavelength on a top axis;
+:func:`spatial_bode_plot` is :func:`control.bode_plot` with the frequency axis relabelled
+as wavelength or spatial frequency.
 """
 
 from __future__ import annotations
@@ -19,7 +21,12 @@ __all__ = [
     "frequencies_along_span_plot",
     "response_psd_plot",
     "spatial_bode_plot",
+    "spatial_response_plot",
 ]
+
+#: What FrequencyResponseData.plot draws for each plot_type, and "nyquist" besides.
+_PLOT_TYPES = {"bode": ct.bode_plot, "nichols": ct.nichols_plot,
+               "svplot": ct.singular_values_plot, "nyquist": ct.nyquist_plot}
 
 
 def _as_responses(data, speed, spatial_frequencies, inputs, outputs):
@@ -120,23 +127,109 @@ def spatial_bode_plot(data, *fmt, speed: float | None = None, spatial_frequencie
             return v / (np.asarray(f) * unit) if xaxis == "wavelength" else np.asarray(f) / v
 
     if secondary_axis and v is not None:
-        for ax in axes[0]:
-            # control.bode_plot overlays on the current figure when its axes match; keep the
-            # first forcing-frequency axis rather than stacking another.
-            if any(c.get_xlabel().startswith("forcing frequency") for c in ax.child_axes):
-                continue
-            sec = ax.secondary_xaxis("top", functions=(to_hz, from_hz))
-            sec.set_xlabel(f"forcing frequency at {v:.3g} m/s (Hz)")
+        _top_axis(axes[0], (to_hz, from_hz), "forcing frequency",
+                  f"forcing frequency at {v:.3g} m/s (Hz)")
     if mark_frequencies is not None and v is not None:
-        marks = np.atleast_1d(np.asarray(mark_frequencies, dtype=float))
-        for f in marks:
-            for ax in axes.ravel():
-                ax.axvline(from_hz(f), color="0.4", ls=":", lw=1)
-            axes[0, 0].annotate(f"{f:g} Hz", (from_hz(f), 1.0), xycoords=("data", "axes fraction"),
-                                xytext=(3, -12), textcoords="offset points", fontsize=8)
+        _mark_frequencies(axes, mark_frequencies, from_hz)
     cplt.set_plot_title(title if title is not None else
                         f"Response against {xlabel.split(' (')[0]}"
                         + (f" at {v:.3g} m/s" if v is not None else ""))
+    return cplt
+
+
+def _top_axis(axes_row, functions, prefix: str, label: str) -> None:
+    """A secondary x axis on top of each axes, unless one labelled ``prefix...`` is there."""
+    for ax in axes_row:
+        # python-control's plots overlay on the current figure when its axes match; keep the
+        # first top axis rather than stacking another.
+        if any(c.get_xlabel().startswith(prefix) for c in ax.child_axes):
+            continue
+        ax.secondary_xaxis("top", functions=functions).set_xlabel(label)
+
+
+def _mark_frequencies(axes, frequencies, position) -> None:
+    """Dotted lines at ``position(f)`` for frequencies ``f`` (Hz), labelled on the first axes."""
+    for f in np.atleast_1d(np.asarray(frequencies, dtype=float)):
+        for ax in axes.ravel():
+            ax.axvline(position(f), color="0.4", ls=":", lw=1)
+        axes[0, 0].annotate(f"{f:g} Hz", (position(f), 1.0), xycoords=("data", "axes fraction"),
+                            xytext=(3, -12), textcoords="offset points", fontsize=8)
+
+
+def spatial_response_plot(response, plot_type: str | None = None, *args,
+                          xaxis: str = "frequency", wavelength_unit: str = "m",
+                          mark_frequencies=None, **kwargs) -> ct.ControlPlot:
+    """python-control's plot of a spatial-frequency response, with its wavelength on top.
+
+    What ``SpatialFrequencyResponse.plot`` draws: ``FrequencyResponseData.plot`` (Bode,
+    Nichols or singular values, and Nyquist besides) with every keyword of the
+    python-control function it calls; on a frequency axis (Bode, singular values) the
+    wavelength ``lambda = v / f`` is added as a top axis.
+
+    Parameters
+    ----------
+    response : SpatialFrequencyResponse
+        From :func:`vbictl.spatial_frequency_response` and friends.
+    plot_type : {"bode", "nichols", "svplot", "nyquist"}, optional
+        As for ``FrequencyResponseData.plot`` (default the response's ``plot_type``,
+        ``"bode"``); ``"nyquist"`` calls :func:`control.nyquist_plot`.
+    *args
+        Passed to the python-control function (format strings).
+    xaxis : {"frequency", "wavelength", "spatial_frequency"}, optional
+        ``"frequency"`` (default): python-control's frequency axis (rad/s, or Hz with
+        ``Hz=True``). The others draw :func:`spatial_bode_plot` (Bode only) against
+        wavelength or spatial frequency, with the forcing frequency on top.
+    wavelength_unit : str, optional
+        Display unit of the wavelength axis (``"m"``, ``"ft"``...).
+    mark_frequencies : float or sequence, optional
+        Frequencies (Hz), e.g. the bridge's, marked with dotted lines.
+    **kwargs
+        Passed to the python-control function (``dB``, ``deg``, ``Hz``, ``omega_limits``,
+        ``plot_phase``...), or to :func:`spatial_bode_plot`.
+
+    Returns
+    -------
+    control.ControlPlot
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt, vbictl as vb
+    >>> h = vb.vehicle_force_response(vb.SprungMass.from_frequency(2e4, 3.0, 0.2), 20.0)
+    >>> plt.close("all")      # python-control's plots overlay on a matching current figure
+    >>> cplt = h.plot(Hz=True, dB=True, mark_frequencies=3.0)   # control.bode_plot's keywords
+    >>> cplt.axes.shape, cplt.axes[0, 0].child_axes[0].get_xlabel()
+    ((2, 1), 'wavelength at 20 m/s (m)')
+    >>> h.plot("nichols").axes.shape
+    (1, 1)
+    """
+    check.choice("xaxis", xaxis, ("frequency", "wavelength", "spatial_frequency"))
+    plot_type = response.plot_type if plot_type is None else plot_type
+    if xaxis != "frequency":
+        if plot_type != "bode":
+            raise ValueError(f"xaxis={xaxis!r} draws a Bode plot; plot_type={plot_type!r} "
+                             "needs xaxis='frequency'")
+        return spatial_bode_plot(response, *args, xaxis=xaxis, wavelength_unit=wavelength_unit,
+                                 mark_frequencies=mark_frequencies, **kwargs)
+    check.choice("plot_type", plot_type, tuple(_PLOT_TYPES))
+    if plot_type == "bode":
+        kwargs.setdefault("display_margins", False)
+    cplt = _PLOT_TYPES[plot_type](response, *args, **kwargs)
+    if plot_type not in ("bode", "svplot"):
+        return cplt  # Nichols and Nyquist have no frequency axis to put a wavelength over
+    unit = parse_quantity(f"1{wavelength_unit}", name="wavelength_unit")
+    hz = kwargs.get("Hz", ct.config.defaults["freqplot.Hz"])
+    # lambda = v / f, f = x (Hz) or x / (2 pi) (rad/s): x -> c / x is its own inverse
+    c = response.speed / unit * (1.0 if hz else 2 * np.pi)
+
+    def flip(x):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return c / np.asarray(x, dtype=float)
+
+    axes = np.atleast_2d(cplt.axes)
+    _top_axis(axes[0], (flip, flip), "wavelength",
+              f"wavelength at {response.speed:.3g} m/s ({wavelength_unit})")
+    if mark_frequencies is not None:
+        _mark_frequencies(axes, mark_frequencies, lambda f: f if hz else 2 * np.pi * f)
     return cplt
 
 

@@ -1,4 +1,5 @@
-"""Figures of profile results: spectra (with ISO 8608 classes), straightedge checks, grinding.
+"""Figures of profile results: the profile, its IRI, spectra (with ISO 8608 classes),
+straightedge checks, grinding.
 
 Every function returns a :class:`control.ControlPlot`, like python-control's own
 ``*_plot`` functions. Units of the axes are given by name (``"m"``, ``"ft"``,
@@ -13,11 +14,19 @@ import numpy as np
 
 from ..units import parse_quantity
 
-__all__ = ["grind_plot", "ground_panels", "spectrum_plot", "straightedge_plot"]
+__all__ = ["grind_plot", "ground_panels", "iri_plot", "profile_plot", "spectrum_plot",
+           "straightedge_plot"]
 
 
 def _unit(name: str, what: str) -> float:
     return parse_quantity("1" + name, name=what)
+
+
+def _panel(lines) -> np.ndarray:
+    """``lines`` as the (1, 1) array of one list that ``ControlPlot.lines`` holds."""
+    out = np.empty((1, 1), dtype=object)
+    out[0, 0] = list(lines)
+    return out
 
 
 def _axes(ax, rows=1):
@@ -27,6 +36,111 @@ def _axes(ax, rows=1):
     fig, axes = plt.subplots(rows, 1, sharex=True, squeeze=False,
                              figsize=(7, 3 + 1.6 * rows))
     return fig, axes[:, 0]
+
+
+def profile_plot(profile, *, distance_unit: str = "m", elevation_unit: str = "mm", ax=None,
+                 label: str | None = None, title: str | None = None,
+                 **line_kwargs) -> ct.ControlPlot:
+    """Elevation against distance, linear between the samples (as vbictl reads a profile).
+
+    Parameters
+    ----------
+    profile : Profile
+    distance_unit, elevation_unit : str
+        Axis units (``"ft"``, ``"in"``...).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in (to overlay profiles).
+    label : str, optional
+        Legend label (default the profile's name).
+    title : str, optional
+        Figure title (default the profile's name, length and spacing).
+    **line_kwargs
+        Passed to :meth:`matplotlib.axes.Axes.plot`.
+
+    Returns
+    -------
+    control.ControlPlot
+
+    Examples
+    --------
+    >>> import numpy as np, vbictl as vb
+    >>> p = vb.Profile(0.002 * np.sin(np.arange(400) / 20.0), dx=0.05, name="sine")
+    >>> cplt = p.plot(distance_unit="ft", elevation_unit="in")
+    >>> cplt.axes.shape, cplt.axes[0, 0].get_ylabel()
+    ((1, 1), 'elevation (in)')
+    """
+    du = _unit(distance_unit, "distance_unit")
+    eu = _unit(elevation_unit, "elevation_unit")
+    fig, axes = _axes(ax)
+    a = axes[0]
+    text = label if label is not None else profile.name
+    lines = a.plot(profile.distance / du, profile.elevation / eu, lw=0.8, label=text,
+                   **line_kwargs)
+    a.set_xlabel(f"distance ({distance_unit})")
+    a.set_ylabel(f"elevation ({elevation_unit})")
+    a.grid(True, alpha=0.3)
+    legend = a.legend(loc="upper right", fontsize=8) if text is not None else None
+    fig.suptitle(title if title is not None else
+                 f"{profile.name or 'profile'}: {profile.length / du:g} {distance_unit}, "
+                 f"dx = {profile.dx / du:.3g} {distance_unit}")
+    return ct.ControlPlot(_panel(lines), np.array([[a]]), fig, legend=legend)
+
+
+def iri_plot(result, *, distance_unit: str = "m", ax=None, title: str | None = None,
+             **line_kwargs) -> ct.ControlPlot:
+    """The IRI of each segment along the road, and the index over the counted range.
+
+    Parameters
+    ----------
+    result : IRIResult
+        From :func:`vbictl.iri` (or :func:`vbictl.mri`, whose tracks are drawn too).
+    distance_unit : str
+        Unit of the stations (``"ft"``, ``"mi"``...); the IRI stays in ``result.unit``.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in.
+    title : str, optional
+        Figure title (default the index and its value).
+    **line_kwargs
+        Passed to :meth:`matplotlib.axes.Axes.step` of the segments.
+
+    Returns
+    -------
+    control.ControlPlot
+        The segments' steps, the tracks' (MRI) and the overall value's line.
+
+    Examples
+    --------
+    >>> import numpy as np, vbictl as vb
+    >>> p = vb.Profile(0.001 * np.sin(np.arange(6000) / 40.0), dx=0.05)
+    >>> cplt = vb.iri(p, segment_length=100.0).plot()
+    >>> len(cplt.lines[0, 0])         # three segments (one line), the overall IRI
+    2
+    """
+    du = _unit(distance_unit, "distance_unit")
+    fig, axes = _axes(ax)
+    a = axes[0]
+    seg = result.segments
+    edges = np.append(seg["start"].to_numpy(), seg["end"].to_numpy()[-1]) / du
+
+    def steps(column):  # one level per segment, from its start to its end
+        values = seg[column].to_numpy()
+        return edges, np.append(values, values[-1])
+
+    lines = a.step(*steps("iri"), where="post", label="segments", **line_kwargs)
+    for track in ("left", "right"):
+        if track in seg.columns:
+            lines += a.step(*steps(track), where="post", lw=0.8, ls="--", label=track)
+    start = (result.counted_from if result.counted_from is not None else result.start) / du
+    lines += a.plot([start, result.end / du], [result.value] * 2, "k:", lw=1,
+                    label=f"over the range: {result.value:.3g} {result.unit}")
+    a.set_xlabel(f"distance ({distance_unit})")
+    a.set_ylabel(f"{result.name if result.name in ('MRI', 'HRI') else 'IRI'} ({result.unit})")
+    a.set_ylim(bottom=0)
+    legend = a.legend(loc="lower right", fontsize=8)
+    a.grid(True, alpha=0.3)
+    fig.suptitle(title if title is not None else
+                 f"{result.name or 'profile'}: {result.value:.3g} {result.unit}")
+    return ct.ControlPlot(_panel(lines), np.array([[a]]), fig, legend=legend)
 
 
 def spectrum_plot(spectrum, *, fit=None, classes: bool = True, ax=None,

@@ -372,6 +372,12 @@ class Profile:
         check.choice("kind", kind, ("linear", "constant"))
         return self._replace(detrend(self.elevation, type=kind))
 
+    def plot(self, **kwargs):
+        """Elevation against distance (see :func:`vbictl.plotting.profile_plot`)."""
+        from ..plotting import profile_plot
+
+        return profile_plot(self, **kwargs)
+
     def to_pandas(self):
         """A :class:`pandas.DataFrame` with columns ``distance`` and ``elevation`` (m).
 

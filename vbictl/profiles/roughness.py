@@ -408,6 +408,12 @@ class IRIResult:
     def __float__(self) -> float:
         return float(self.value)
 
+    def plot(self, **kwargs):
+        """The IRI per segment along the road (see :func:`vbictl.plotting.iri_plot`)."""
+        from ..plotting import iri_plot
+
+        return iri_plot(self, **kwargs)
+
 
 def _check_tracks(profiles) -> tuple[list, float, float]:
     """The tracks' elevations (a list of arrays: no copy), spacing and start."""
