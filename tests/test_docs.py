@@ -102,6 +102,23 @@ def test_readme_and_getting_started_agree():
         assert code in page, f"README line missing from getting-started.md: {line!r}"
 
 
+def test_every_result_plot_is_in_the_concepts_table():
+    """Each public class with a ``.plot()`` has a row in the one table of plots, and each
+    function the table names exists in :mod:`vbictl.plotting`."""
+    from vbictl import plotting
+
+    page = (DOCS / "concepts.md").read_text(encoding="utf-8")
+    table = page[page.index("## Results and their plots"):]
+    rows = [line for line in table.splitlines() if line.startswith("| {class}")]
+    listed = {re.search(r"\{class\}`~vbictl\.([\w.]+)`", row).group(1) for row in rows}
+    with_plot = {qual.removeprefix("vbictl.") for qual, _, obj in _public_objects()
+                 if inspect.isclass(obj) and callable(getattr(obj, "plot", None))}
+    assert with_plot <= listed, f"results missing from the table: {sorted(with_plot - listed)}"
+    for row in rows:
+        for name in re.findall(r"`(\w+_plot)`", row.split("|")[-2]):
+            assert name in plotting.__all__, f"{name} (in the table) is not in vbictl.plotting"
+
+
 # --------------------------------------------------------------------------- meta-test
 def _public_objects():
     """(qualified name, defining module, object) of every function and class in
