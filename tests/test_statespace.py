@@ -273,6 +273,13 @@ def test_models_copy_pickle_and_interconnect(model):
     assert isinstance(sys, ct.InterconnectedSystem) and sys.nstates == model.nstates
 
 
+def test_a_model_is_one_object_to_numpy(model):
+    # StateSpace indexes signals (sys[out, in]); with a len() too numpy would take a model
+    # for a sequence, so no model has one (a group's members are group.vehicles)
+    assert np.array([model, model], dtype=object).shape == (2,)
+    assert np.array([model], dtype=object).shape == (1,)
+
+
 def test_models_are_immutable(model):
     name = next(p for p in ("length", "mass", "sprung_mass", "vehicles") if p in vars(model))
     with pytest.raises(AttributeError, match="read-only"):

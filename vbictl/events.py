@@ -759,7 +759,7 @@ def random_traffic(vehicles, *, speed: float, arrival_rate: float | None = None,
     >>> table = [vb.SprungMass.from_frequency(m, 3.0, 0.1) for m in (2e3, 3e4)]
     >>> traffic = random_traffic(table, speed=25.0, arrival_rate=0.5, count=4, seed=1,
     ...                          probabilities=[0.8, 0.2])
-    >>> len(traffic.group), traffic.arrival_times.round(2).tolist()
+    >>> len(traffic.group.vehicles), traffic.arrival_times.round(2).tolist()
     (4, [0.0, 2.15, 2.76, 13.51])
     """
     if isinstance(vehicles, pd.DataFrame):

@@ -690,9 +690,6 @@ class VehicleGroup(Vehicle):
     def axle_speed_ratios(self) -> np.ndarray:
         return self._axle_ratios
 
-    def __len__(self) -> int:
-        return len(self.vehicles)
-
     @staticmethod
     def _combine(models) -> LinearVehicleModel:
         def diag(name):
