@@ -16,8 +16,8 @@ What python-control 0.10 does with a system decides the shape of this class (rea
   python-control part is built on first use: the crossing engine and the sweeps read only
   the physical parameters and never pay for it. ``A``, ``B``, ``C``, ``D``, ``ninputs``,
   ``noutputs``, ``nstates`` and ``dt`` are class attributes of python-control's classes,
-  so they get descriptors here that build the system when read; every other
-  python-control attribute arrives through ``__getattr__``.
+  so they get (non-data) descriptors here that build the system when first read; every
+  other python-control attribute arrives through ``__getattr__``.
 """
 
 from __future__ import annotations
@@ -46,23 +46,20 @@ def _rebuild(cls, arguments):
 
 class _BuiltOnRead:
     """A python-control attribute that is also one of its class attributes: reading it on
-    a model builds the system first (the class value would be a wrong default)."""
+    a model builds the system first (the class value would be a wrong default).
+
+    A non-data descriptor: once the system is built the value sits in the instance's
+    ``__dict__``, which then wins, so python-control's simulations read it at full speed.
+    """
 
     def __set_name__(self, owner, name):
         self.name = name
 
     def __get__(self, obj, objtype=None):
-        if obj is None:
-            return getattr(super(LTIModel, objtype), self.name)
-        d = obj.__dict__
-        if self.name not in d and not obj._build_system():
-            # read by python-control's own __init__ before it sets it: its class default
-            return getattr(super(LTIModel, type(obj)), self.name)
-        return d[self.name]
-
-    def __set__(self, obj, value):
-        obj._check_settable(self.name)
-        obj.__dict__[self.name] = value
+        if obj is not None and obj._build_system():
+            return obj.__dict__[self.name]
+        # the class, or python-control's own __init__ reading it before it sets it
+        return getattr(super(LTIModel, objtype or type(obj)), self.name)
 
 
 class LTIModel(ct.StateSpace):
