@@ -4,7 +4,8 @@ A bridge is described by what the coupling needs and nothing more (DESIGN.md 2):
 its length, the mode shapes ``phi_j(s)`` and their slopes ``phi_j'(s)`` along
 the path ``0 <= s <= L`` (zero off the span), modal masses ``M_j``, stiffnesses
 ``K_j`` and damping ratios. Deflection is ``w(s, t) = sum_j phi_j(s) q_j(t)``,
-upward positive, and each mode obeys ``M_j q_j'' + C_j q_j' + K_j q_j = Q_j``.
+upward positive, and each mode obeys ``M_j q_j'' + C_j q_j' + K_j q_j = Q_j``: every
+bridge is that modal system as a ``control.StateSpace`` (:class:`Bridge`).
 """
 
 from __future__ import annotations
