@@ -14,10 +14,11 @@ What python-control 0.10 does with a system decides the shape of this class (rea
   constructor arguments (dask ships models to workers that way).
 * ``StateSpace.__init__`` costs about 0.1 ms -- as much as one batched crossing -- so the
   python-control part is built on first use: the crossing engine and the sweeps read only
-  the physical parameters and never pay for it. ``A``, ``B``, ``C``, ``D``, ``ninputs``,
-  ``noutputs``, ``nstates`` and ``dt`` are class attributes of python-control's classes,
-  so they get (non-data) descriptors here that build the system when first read; every
-  other python-control attribute arrives through ``__getattr__``.
+  the physical parameters and never pay for it. Every attribute python-control's
+  ``StateSpace.__init__`` sets (``A``... ``name``, ``input_index``, ``updfcn``...; read off
+  a probe system, so for the installed version) gets a non-data descriptor here that builds
+  the system when first read; once built, the instance's own values win and are read at
+  full speed. (A ``__getattr__`` would do it too, but would slow every attribute access.)
 """
 
 from __future__ import annotations
@@ -45,21 +46,29 @@ def _rebuild(cls, arguments):
 
 
 class _BuiltOnRead:
-    """A python-control attribute that is also one of its class attributes: reading it on
-    a model builds the system first (the class value would be a wrong default).
+    """A python-control attribute of a model: reading it builds the system first.
 
     A non-data descriptor: once the system is built the value sits in the instance's
     ``__dict__``, which then wins, so python-control's simulations read it at full speed.
     """
 
-    def __set_name__(self, owner, name):
+    def __init__(self, name: str):
         self.name = name
 
     def __get__(self, obj, objtype=None):
         if obj is not None and obj._build_system():
-            return obj.__dict__[self.name]
-        # the class, or python-control's own __init__ reading it before it sets it
+            try:
+                return obj.__dict__[self.name]
+            except KeyError:
+                raise AttributeError(self.name) from None
+        # the class, or python-control's own __init__ reading it before it sets it (its
+        # class default, or AttributeError as for a plain system)
         return getattr(super(LTIModel, objtype or type(obj)), self.name)
+
+
+def _python_control_attributes() -> tuple[str, ...]:
+    """What ``StateSpace.__init__`` sets on a system (named: no generic name is used up)."""
+    return tuple(vars(ct.ss([[0.0]], [[0.0]], [[0.0]], [[0.0]], name="vbictl-probe")))
 
 
 class LTIModel(ct.StateSpace):
@@ -70,15 +79,6 @@ class LTIModel(ct.StateSpace):
     ``_finish`` every attribute ``__init__`` set, and ``A``, ``B``, ``C``, ``D``, is
     read-only (arrays too); the system name and signal names stay python-control's.
     """
-
-    A = _BuiltOnRead()
-    B = _BuiltOnRead()
-    C = _BuiltOnRead()
-    D = _BuiltOnRead()
-    ninputs = _BuiltOnRead()
-    noutputs = _BuiltOnRead()
-    nstates = _BuiltOnRead()
-    dt = _BuiltOnRead()
 
     #: Constructor parameters stored under another attribute name.
     _ARGUMENT_ATTRIBUTES = {"name": "_given_name"}
@@ -142,13 +142,6 @@ class LTIModel(ct.StateSpace):
         self._check_settable(name)
         object.__delattr__(self, name)
 
-    def __getattr__(self, name):
-        # Reached only when ordinary lookup fails: python-control's attributes before the
-        # system is built. Dunder probes (numpy, copy, IPython) do not build it.
-        if not name.startswith("__") and self._build_system():
-            return object.__getattribute__(self, name)
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-
     # -- copies ---------------------------------------------------------------------------
     def _arguments(self) -> dict:
         """The constructor arguments that make this model again."""
@@ -198,3 +191,7 @@ class LTIModel(ct.StateSpace):
         new.__dict__.update({key: value if key in locked else copy.deepcopy(value, memo)
                              for key, value in self.__dict__.items()})
         return new
+
+
+for _name in _python_control_attributes():
+    setattr(LTIModel, _name, _BuiltOnRead(_name))
