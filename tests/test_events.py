@@ -3,6 +3,7 @@
 import re
 from pathlib import Path
 
+import control as ct
 import numpy as np
 import pandas as pd
 import pytest
@@ -266,8 +267,7 @@ def test_vehicle_group_model():
     assert g.weight == pytest.approx(a.weight + q.weight + 1e4)
     assert g.equilibrium_state([1.0, 2.0, 3.0], [0.1, 0.2, 0.3]).tolist() == [1, 0.1, 2, 0.2,
                                                                               2, 0.2]
-    sys = g.statespace()
-    assert sys.output_labels[-3:] == ["acceleration[0]", "acceleration[1]", "acceleration[2]"]
+    assert g.output_labels[-3:] == ["acceleration[0]", "acceleration[1]", "acceleration[2]"]
     # the python-control path (interconnect) accepts the group too
     assert vb.interconnect(bridge(), g, V).noutputs == 1 + 3 + 3
 
@@ -358,10 +358,11 @@ def test_plots():
     import matplotlib.pyplot as plt
 
     res = decoupled_response(bridge(), truck(), None, speed=V)
-    fig = res.plot()
-    assert [len(a.lines) for a in fig.axes] == [2, 3]
+    cplt = res.plot()
+    assert isinstance(cplt, ct.ControlPlot)
+    assert [len(a.lines) for a in cplt.axes[:, 0]] == [2, 3]
     seq = event_sequence(bridge(), [truck(), truck()], None, V)
-    assert len(seq.plot().axes[0].lines) == 2
+    assert len(seq.plot().axes[0, 0].lines) == 2
     plt.close("all")
 
 

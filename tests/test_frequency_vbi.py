@@ -34,7 +34,7 @@ def test_frozen_at_span_ends_is_uncoupled(end, convective):
     s = 0.0 if end == "entry" else bridge.length
     sys = fr.frozen_system(bridge, truck, s, speed=720 * inch, bridge_start=30.0,
                            convective=convective)
-    uncoupled = np.concatenate([bridge.statespace().poles(), truck.statespace().poles()])
+    uncoupled = np.concatenate([bridge.poles(), truck.poles()])
     np.testing.assert_allclose(_sorted_poles(sys.poles()), _sorted_poles(uncoupled),
                                rtol=1e-7)
 
@@ -75,7 +75,7 @@ def test_convective_term_is_exactly_v_phi_prime():
     # zc_dot gains v phi'(s) q: through the damper into the vehicle's acceleration (c/m)
     # and, through the road force f, into the bridge's modal force phi(s) (-c) v phi'(s) q.
     m, c, M = truck.mass, truck.damping, bridge.modal_mass[0]
-    phi, dphi = bridge.shape(s)[0], bridge.shape_slope(s)[0]
+    phi, dphi = bridge.mode_shapes(s)[0], bridge.mode_slopes(s)[0]
     dA = np.zeros((4, 4))
     dA[3, 0] = c / m * v * dphi
     dA[1, 0] = -phi * c * v * dphi / M

@@ -92,11 +92,12 @@ def test_simply_supported_modal_properties():
                        rtol=1e-14)
     assert np.allclose(b.modal_mass, m * L / 2)
     assert np.allclose(b.modal_damping, 2 * 0.02 * b.circular_frequencies * m * L / 2)
-    assert np.allclose(b.shape(L / 2), [1, 0, -1, 0], atol=1e-15)
-    assert np.allclose(b.shape(np.array([-1.0, L + 1])), 0)
+    assert np.allclose(b.mode_shapes(L / 2), [1, 0, -1, 0], atol=1e-15)
+    assert np.allclose(b.mode_shapes(np.array([-1.0, L + 1])), 0)
     # slope is the derivative of the shape (central difference)
     s, e = 7.3, 1e-6
-    assert np.allclose(b.shape_slope(s), (b.shape(s + e) - b.shape(s - e)) / (2 * e), rtol=1e-8)
+    assert np.allclose(b.mode_slopes(s), (b.mode_shapes(s + e) - b.mode_shapes(s - e)) / (2 * e),
+                       rtol=1e-8)
 
 
 def test_beam_influence_is_exact_elastic_solution():
@@ -111,10 +112,11 @@ def test_beam_influence_is_exact_elastic_solution():
 
 def test_bridge_statespace_named_and_consistent():
     b = vb.SimplySupportedBeam.from_frequency(20.0, 3.0, mass=1e5, damping_ratio=0.05, n_modes=3)
-    sys = b.statespace()
+    sys = b
     assert isinstance(sys, ct.StateSpace)
     assert sys.input_labels == ["Q[0]", "Q[1]", "Q[2]"]
-    assert sys.output_labels == ["q[0]", "q[1]", "q[2]", "q_dot[0]", "q_dot[1]", "q_dot[2]"]
+    assert sys.output_labels == ["q[0]", "q[1]", "q[2]", "q_dot[0]", "q_dot[1]", "q_dot[2]",
+                                 "deflection"]
     assert not set(sys.output_labels) & set(sys.state_labels)
     # the poles are the modes: -zeta w +- j w sqrt(1 - zeta^2)
     w = b.circular_frequencies
@@ -128,7 +130,7 @@ def test_bridge_statespace_named_and_consistent():
 def test_lumped_bridge():
     b = vb.LumpedBridge(mass=1e5, stiffness=4e7, length=30.0, damping_ratio=0.02)
     assert b.frequencies[0] == pytest.approx(np.sqrt(400) / (2 * np.pi))
-    assert b.shape(15.0)[0] == 1.0 and b.shape(31.0)[0] == 0.0
+    assert b.mode_shapes(15.0)[0] == 1.0 and b.mode_shapes(31.0)[0] == 0.0
     assert b.static_deflection(1e4) == pytest.approx(1e4 / 4e7)
     assert b.static_deflection(1e4, static="beam") == b.static_deflection(1e4)
 
@@ -138,7 +140,7 @@ def test_lumped_bridge():
 
 def test_sprung_mass_statespace_transfer_function():
     m, k, c = 1000.0, 4e5, 2e3
-    sys = vb.SprungMass(m, k, c).statespace()
+    sys = vb.SprungMass(m, k, c, inputs=("zc", "zc_dot"))
     assert sys.input_labels == ["zc", "zc_dot"] and sys.state_labels == ["z", "z_dot"]
     # Road force from the contact elevation: f = k(z - zc) + c(z' - zc') with
     # z/zc = (cs + k)/(ms^2 + cs + k)  =>  f/zc = -m s^2 (cs + k)/(m s^2 + c s + k).
@@ -168,7 +170,7 @@ def test_golden_car_parameters_and_frequencies():
 
 def test_moving_force_has_no_states():
     v = vb.MovingForce(1e5)
-    sys = v.statespace()
+    sys = v
     assert sys.nstates == 0 and v.weight == 1e5
     assert np.all(sys.D == 0)
 

@@ -78,8 +78,8 @@ def test_sprung_mass_steady_state_on_sinusoid_matches_transfer_function():
     steady = resp.position > 30 * lam  # 20 % damping: the transient has decayed by e^-40
     dyn = resp.contact_force[steady] - truck.weight
     w = 2 * np.pi * v / lam
-    H = truck.statespace()(1j * w)
-    expected = abs(H[0, 0] + 1j * w * H[0, 1]) * A
+    # the truck is driven by the road's vertical velocity: per metre of elevation, j w times
+    expected = abs(1j * w * truck(1j * w)[0, 0]) * A
     # The sampled profile's slope is a staircase, so the damper force jumps at every sample
     # by c v (slope change); node values are right limits, off the smooth sinusoid's force by
     # at most c v A (2 pi / lambda)^2 dx / 2. That bound, plus 1e-5, is the tolerance.
@@ -104,7 +104,7 @@ def test_yang_lin_yau_small_mass_limit():
     q_st = -m * g / bridge.modal_stiffness[0]
     u = q_st / (1 - S**2) * (np.sin(np.pi * v * t / 25.0) ** 2
                              - S * np.sin(wb * t) * np.sin(np.pi * v * t / 25.0))
-    zc = bridge.shape(resp.position)[:, 0] * resp.modal_states[:, 0]
+    zc = bridge.mode_shapes(resp.position)[:, 0] * resp.modal_states[:, 0]
     assert np.max(np.abs(zc - u)) <= 1e-4 * np.max(np.abs(u))
     # Spectral content of the vehicle acceleration: a least-squares fit on exactly these
     # frequencies (and f_v) explains it to 1e-4 of its peak.
@@ -228,8 +228,14 @@ def test_response_is_time_response_data_with_pandas_and_plot():
         assert col in df.columns
     assert resp.position[0] == 0 and resp.position[-1] == pytest.approx(L140)
     assert resp.final_state.shape == (4,)
-    fig = resp.plot()
-    assert len(fig.axes) == 3
+    cplt = resp.plot()
+    assert isinstance(cplt, ct.ControlPlot) and cplt.axes.shape == (3, 1)
+    assert [len(lines) for lines in cplt.lines[:, 0]] == [1, 1, 1]
+    again = resp.plot(ax=cplt.axes, label="again")        # overlays, python-control style
+    assert again.figure is cplt.figure and len(cplt.axes[0, 0].lines) == 2
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
 
 
 def test_multi_event_continues_from_final_state():

@@ -197,11 +197,11 @@ def moving_load_response(bridge: Bridge, time, forces, speed: float, *, axle_off
     # Magnitudes at the sub-nodes: linear on each interval from its right-limit
     # start to its left-limit end; the last sub-node of interval k is node k + 1.
     Nt = (N[:-1, None] * (1 - frac[:, None]) + N_left[1:, None] * frac[:, None])  # (S, m+1, na)
-    Q_end = -np.einsum("ti,tij->tj", N_left[1:], bridge.shape(
+    Q_end = -np.einsum("ti,tij->tj", N_left[1:], bridge.mode_shapes(
         speed * t[1:, None] - offsets - bridge_start))
     Nt = np.concatenate([Nt[:, :-1].reshape(-1, offsets.size), N[-1:]])
     s = speed * tt[:, None] - offsets - bridge_start
-    Q = -np.einsum("ti,tij->tj", Nt, bridge.shape(s))  # (Tt, n) modal force, upward positive
+    Q = -np.einsum("ti,tij->tj", Nt, bridge.mode_shapes(s))  # (Tt, n) modal force, upward positive
     # Each step ends at its left limit: for the step into node k + 1 that differs
     # from the right limit Q[(k + 1) m] where the load jumps.
     Q_left = Q[1:].copy()
@@ -222,7 +222,7 @@ def moving_load_response(bridge: Bridge, time, forces, speed: float, *, axle_off
         q = q_new
         out[k + 1, :n], out[k + 1, n:] = q, qd
     states = out[::m]
-    w = states[:, :n] @ bridge.shape(pts).T
+    w = states[:, :n] @ bridge.mode_shapes(pts).T
     return MovingLoadResponse(time=t, position=speed * t, displacement=w[:, 0] if pts.size == 1
                               else w, modal_states=states, output_points=pts)
 
@@ -245,20 +245,22 @@ class _RigidRoad(Bridge):
     """
 
     def __init__(self, bridge: Bridge):
+        self.bridge = bridge
         self.length = bridge.length
         self.modal_mass = bridge.modal_mass
         self.modal_stiffness = bridge.modal_stiffness
         self.damping_ratio = bridge.damping_ratio
         self._output_points = bridge.output_points
+        self._finish(None)
 
     @property
     def output_points(self) -> np.ndarray:
         return self._output_points
 
-    def shape(self, s) -> np.ndarray:
+    def mode_shapes(self, s) -> np.ndarray:
         return np.zeros(np.shape(s) + (self.n_modes,))
 
-    def shape_slope(self, s) -> np.ndarray:
+    def mode_slopes(self, s) -> np.ndarray:
         return np.zeros(np.shape(s) + (self.n_modes,))
 
 
@@ -279,7 +281,7 @@ def _contact_force_left(resp: CrossingResponse, profile) -> np.ndarray:
     else:
         r, g = profile.elevation_at(stations), profile.slope_at(stations)
     s = stations - resp.bridge_start
-    phi, dphi = resp.bridge.shape(s), resp.bridge.shape_slope(s)
+    phi, dphi = resp.bridge.mode_shapes(s), resp.bridge.mode_slopes(s)
     n = resp.bridge.n_modes
     q, qd = resp.modal_states[:, :n], resp.modal_states[:, n:]
     zc = r + np.einsum("tij,tj->ti", phi, q)
@@ -757,7 +759,7 @@ def random_traffic(vehicles, *, speed: float, arrival_rate: float | None = None,
     >>> table = [vb.SprungMass.from_frequency(m, 3.0, 0.1) for m in (2e3, 3e4)]
     >>> traffic = random_traffic(table, speed=25.0, arrival_rate=0.5, count=4, seed=1,
     ...                          probabilities=[0.8, 0.2])
-    >>> len(traffic.group), traffic.arrival_times.round(2).tolist()
+    >>> len(traffic.group.vehicles), traffic.arrival_times.round(2).tolist()
     (4, [0.0, 2.15, 2.76, 13.51])
     """
     if isinstance(vehicles, pd.DataFrame):

@@ -32,6 +32,7 @@ Parameters a :class:`Scenario` understands (SI units):
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import itertools
 import json
@@ -170,11 +171,10 @@ class Scenario:
         p = replace(self, **params) if params else self
         for key in ("n_modes", "realisation", "seed"):  # counts: 1.7 modes is an error
             _whole(key, getattr(p, key))
-        bridge = SimplySupportedBeam.from_frequency(
-            p.span, p.bridge_frequency, mass=p.bridge_mass, damping_ratio=p.bridge_damping,
-            n_modes=int(p.n_modes))
-        vehicle = SprungMass.from_frequency(p.vehicle_mass, p.vehicle_frequency,
-                                            p.vehicle_damping)
+        bridge = _bridge(float(p.span), float(p.bridge_frequency), float(p.bridge_mass),
+                         float(p.bridge_damping), int(p.n_modes))
+        vehicle = _vehicle(float(p.vehicle_mass), float(p.vehicle_frequency),
+                           float(p.vehicle_damping))
         return bridge, vehicle, self._profile(p), float(p.speed), float(p.approach)
 
     def _profile(self, p):
@@ -216,6 +216,19 @@ def _whole(name, value) -> int:
     if v != int(v):
         raise ValueError(f"{name} must be a whole number, got {value!r}")
     return int(v)
+
+
+# Models are immutable, so the cells of a sweep that share a bridge or a vehicle share one
+# object: building them was a third of a sweep's time, and a grid repeats each many times.
+@functools.lru_cache(maxsize=4096)
+def _bridge(span, frequency, mass, damping, n_modes):
+    return SimplySupportedBeam.from_frequency(span, frequency, mass=mass, damping_ratio=damping,
+                                              n_modes=n_modes)
+
+
+@functools.lru_cache(maxsize=4096)
+def _vehicle(mass, frequency, damping):
+    return SprungMass.from_frequency(mass, frequency, damping)
 
 
 # --------------------------------------------------------------------------- sweeps
