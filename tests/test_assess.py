@@ -303,7 +303,9 @@ def test_more_than_one_span(tmp_path, capsys):
     assert rc == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["bridge"]["type"] == "ContinuousBeam"
-    assert summary["bridge"]["frequencies"][0] == pytest.approx(3.0, rel=1e-9)
+    # the first eigenvalue of the 2 x 32-element FE model, rescaled to 3 Hz, carries about
+    # eps lambda_max / lambda_1 = 1.4e-8 of rounding (tests/test_continuous.py::_rounding)
+    assert summary["bridge"]["frequencies"][0] == pytest.approx(3.0, rel=1.4e-7)
     # the DAF of the governing span: the row names the midspan it was read at
     point = summary["crossings"][0]["output_point"]
     assert min(abs(point - 30 * ft), abs(point - 100 * ft)) < 1e-9

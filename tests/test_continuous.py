@@ -24,10 +24,11 @@ def test_one_span_equals_simply_supported_beam():
     assert np.max(np.abs(cb.mode_slopes(s) - ss.mode_slopes(s)) / (j * np.pi / L)) < 5e-4
     # zero off the span
     assert cb.mode_shapes(np.array([-0.1, L + 0.1])).tolist() == [[0.0] * 3] * 2
-    # "beam" influence: Roark's simply supported point-load formula, to rounding (1e-10)
+    # "beam" influence: Roark's simply supported point-load formula, to the rounding of the
+    # FE solve (10 eps cond(K), about 1e-9 here)
     a, x = np.meshgrid(np.linspace(0, L, 13), np.linspace(0, L, 11))
-    assert np.allclose(cb.influence(a, x, "beam"), ss.influence(a, x, "beam"), rtol=1e-10,
-                       atol=1e-20)
+    assert np.allclose(cb.influence(a, x, "beam"), ss.influence(a, x, "beam"),
+                       rtol=_rounding(cb)[0], atol=1e-20)
 
 
 def test_one_span_crossing_equals_simply_supported_beam():
@@ -99,15 +100,17 @@ def test_frequencies_converge_at_fourth_order():
 
 def test_two_span_static_midspan_deflection():
     # Two equal spans, load P at midspan of span 1: deflection there 23 P L^3 / (1536 EI)
-    # (AISC Manual, beam diagrams, case 30). The "beam" influence is exact: 1e-10.
+    # (AISC Manual, beam diagrams, case 30). The "beam" influence is exact to the rounding of
+    # the FE solve (10 eps cond(K), about 1e-9).
     cb = ContinuousBeam([L, L], EI, MBAR)
+    solve = _rounding(cb)[0]
     P = 1e5
     assert cb.static_deflection(P, L / 2, L / 2, static="beam") == pytest.approx(
-        23 * P * L**3 / (1536 * EI), rel=1e-10)
+        23 * P * L**3 / (1536 * EI), rel=solve)
     # Load off a node (element length 30/32): Maxwell reciprocity, and the exact fixed-fixed
     # correction inside the loaded element keeps the influence line smooth.
     a = np.array([3.3, 7.77, 41.0])
-    assert np.allclose(cb.influence(a, 20.1, "beam"), cb.influence(20.1, a, "beam"), rtol=1e-10)
+    assert np.allclose(cb.influence(a, 20.1, "beam"), cb.influence(20.1, a, "beam"), rtol=solve)
     # and the model influence with many modes approaches the exact one (modal truncation)
     many = ContinuousBeam([L, L], EI, MBAR, n_modes=12)
     assert many.influence(L / 2, L / 2) == pytest.approx(cb.influence(L / 2, L / 2, "beam"),
@@ -139,7 +142,8 @@ def test_end_supports_and_damping():
     pf = ContinuousBeam([L], EI, MBAR, supports=("pinned", "fixed"))
     assert ff.frequencies[0] / f_ss == pytest.approx((4.730041 / np.pi) ** 2, rel=1e-6)
     assert pf.frequencies[0] / f_ss == pytest.approx((3.926602 / np.pi) ** 2, rel=1e-6)
-    assert ff.static_deflection(1.0, static="beam") == pytest.approx(L**3 / (192 * EI), rel=1e-10)
+    assert ff.static_deflection(1.0, static="beam") == pytest.approx(L**3 / (192 * EI),
+                                                                    rel=_rounding(ff)[0])
     # Rayleigh damping: exactly zeta at f_a and f_b (Chopra 11.4), less in between.
     cb = ContinuousBeam([L, L], EI, MBAR, n_modes=3)
     f = cb.frequencies
