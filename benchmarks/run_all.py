@@ -7,6 +7,8 @@ give CPU time, which another process's load affects less.
 
 Rows
 ----
+startup   ``import vbictl`` and ``vbictl --help`` in fresh interpreters against ``import
+          control`` (``benchmarks/bench_startup.py``).
 crossing  one crossing (the notes' 140 ft bridge and test truck over an ISO 8608 class B
           profile sampled every inch -- every foot with ``--quick`` -- 100 ft approach;
           python-control takes minutes on the inch profile): ``crossing_response`` against
@@ -61,10 +63,11 @@ from vbictl.units import inch
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from _reference import solve_crossing_models as beam_reference
 from bench_remedies import bench_remedies  # noqa: F401  (the "remedies" row)
+from bench_startup import bench_startup  # noqa: F401  (the "startup" row)
 
 # (the tests' independent solver: DOP853 restarted at every breakpoint)
 
-ROWS = ("crossing", "batch", "scaling", "iri", "memory", "dask", "remedies")
+ROWS = ("startup", "crossing", "batch", "scaling", "iri", "memory", "dask", "remedies")
 
 
 # --------------------------------------------------------------------------- helpers

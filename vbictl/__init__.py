@@ -1,6 +1,8 @@
 """vbictl: vehicle-bridge interaction and road-profile analysis on python-control.
 
-Import as ``import vbictl as vb``. The public namespace, by layer:
+Import as ``import vbictl as vb``. Names load on first use (PEP 562, as scipy does), so
+``import vbictl`` and the ``vbictl`` command start without python-control, scipy, xarray or
+matplotlib until something needs them. The public namespace, by layer:
 
 Units
     :mod:`vbictl.units` (``vb.units.ft``, ``vb.units.slinch``...).
@@ -40,43 +42,64 @@ Studies
     to ``xarray``, :func:`summarize`; dask (``client=``) and resume (``checkpoint=``).
 """
 
-from . import examples, units
-from .bridges import Bridge, ContinuousBeam, LumpedBridge, SimplySupportedBeam
-from . import profiles
-from .profiles import *  # noqa: F401,F403  (the profile toolkit's public names)
-from . import datasets
-from .vehicles import (GoldenCar, MovingForce, QuarterCar, SprungMass, TwoAxleTruck, Vehicle,
-                       VehicleGroup)
-from .simulate import (BatchResult, CrossingResponse, LiftOffWarning, batch_crossings,
-                       crossing_response, default_time_step, notes_euler_response,
-                       time_step_limit)
-from .coupling import interconnect
-from . import events
-from .events import (decoupled_response, event_sequence, moving_load_response,
-                     platoon_response, random_traffic)
-from . import calibration
-from .calibration import CalibrationResult, calibrate, scale_bridge
-from . import frequency
-from .frequency import *  # noqa: F401,F403  (frequency-domain tools, issue 4)
-from . import remedies
-from .remedies import BridgeGrindResult, grind_for_bridge
-from .assessment import Assessment, assess
-from . import studies
-from .studies import Scenario, monte_carlo, summarize, sweep
+from __future__ import annotations
+
+import importlib
 
 __version__ = "0.1.0.dev0"
 
-__all__ = [
-    "units", "examples", "datasets", "Bridge", "SimplySupportedBeam", "ContinuousBeam",
-    "LumpedBridge", "Vehicle", "SprungMass",
-    "MovingForce", "QuarterCar", "GoldenCar", "interconnect", "crossing_response",
-    "batch_crossings", "CrossingResponse", "BatchResult", "LiftOffWarning", "time_step_limit",
-    "default_time_step", "notes_euler_response",
-] + list(profiles.__all__)
-__all__ += list(frequency.__all__)
-__all__ += ["VehicleGroup", "TwoAxleTruck", "events", "decoupled_response",
-            "moving_load_response", "event_sequence", "platoon_response", "random_traffic"]
-__all__ += ["calibration", "calibrate", "CalibrationResult", "scale_bridge"]
-__all__ += ["remedies", "grind_for_bridge", "BridgeGrindResult"]
-__all__ += ["assess", "Assessment"]
-__all__ += ["studies", "Scenario", "sweep", "monte_carlo", "summarize"]
+# Where each public name lives, in the namespace's order. ``profiles`` and ``frequency``
+# export their whole ``__all__`` here (tests/test_namespace.py keeps these lists in step).
+_PUBLIC = {
+    "vbictl.bridges": ("Bridge", "SimplySupportedBeam", "ContinuousBeam", "LumpedBridge"),
+    "vbictl.vehicles": ("Vehicle", "SprungMass", "MovingForce", "QuarterCar", "GoldenCar",
+                        "VehicleGroup", "TwoAxleTruck"),
+    "vbictl.coupling": ("interconnect",),
+    "vbictl.simulate": ("crossing_response", "batch_crossings", "CrossingResponse",
+                        "BatchResult", "LiftOffWarning", "time_step_limit", "default_time_step",
+                        "notes_euler_response"),
+    "vbictl.profiles": (
+        "Profile", "read_erd", "write_erd", "read_profile_csv", "write_profile_csv", "iri",
+        "continuous_iri", "mri", "hri", "IRIResult", "iri_state_transition", "iri_gradient",
+        "ProfileSpectrum", "octave_bands", "power_at", "profile_psd", "ISO8608_BAND",
+        "ISO8608_N0", "ISO8608Fit", "fit_iso8608", "iso8608_class", "iso8608_classes",
+        "iso8608_gd0", "iso8608_profile", "iso8608_psd", "profile_library", "scale_to_iri",
+        "band_edges", "bandpass", "bandstop", "StraightedgeCheck", "check_straightedge",
+        "straightedge_deviation", "DEFAULT_MACHINE", "GRIND_METHODS", "GrindingInfeasible",
+        "GrindingMachine", "GrindResult", "grind", "least_material_depth"),
+    "vbictl.frequency": (
+        "DafSpeedMap", "ResponsePSD", "SpatialFrequencyResponse", "bridge_receptance",
+        "critical_speed", "critical_wavelength", "daf_vs_speed", "dominant_wavelengths",
+        "forcing_frequency", "forcing_table", "frequencies_along_span", "frozen_system",
+        "iri_gain", "response_psd", "rms_contact_force", "spatial_frequency_response",
+        "stopband_table", "vehicle_force_response"),
+    "vbictl.events": ("decoupled_response", "moving_load_response", "event_sequence",
+                      "platoon_response", "random_traffic"),
+    "vbictl.calibration": ("calibrate", "CalibrationResult", "scale_bridge"),
+    "vbictl.remedies": ("grind_for_bridge", "BridgeGrindResult"),
+    "vbictl.assessment": ("assess", "Assessment"),
+    "vbictl.studies": ("Scenario", "sweep", "monte_carlo", "summarize"),
+}
+# Submodules reachable as attributes (``vb.units.ft``, ``vb.plotting.crossing_plot``).
+_SUBMODULES = ("units", "examples", "datasets", "profiles", "frequency", "events",
+               "calibration", "remedies", "studies", "plotting", "bridges", "vehicles",
+               "simulate", "coupling", "assessment")
+_WHERE = {name: module for module, names in _PUBLIC.items() for name in names}
+
+__all__ = ["units", "examples", "datasets", "events", "calibration", "remedies", "studies"]
+__all__ += [name for names in _PUBLIC.values() for name in names]
+
+
+def __getattr__(name: str):
+    if name in _WHERE:
+        value = getattr(importlib.import_module(_WHERE[name]), name)
+    elif name in _SUBMODULES:
+        value = importlib.import_module(f"{__name__}.{name}")
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value  # once loaded, a plain attribute
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__) | set(_SUBMODULES))

@@ -4,8 +4,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..profiles.io import read_erd, read_profile_csv
 from ..units import parse_quantity
+
+# The parser is built without python-control, scipy or the profile toolkit (``vbictl --help``
+# stays fast): the library is imported where a sub-command runs. The option choices that
+# come from the library are spelled out here; tests/test_cli_units.py checks they agree.
+#: :data:`vbictl.profiles.straightedge.KINDS`
+STRAIGHTEDGE_KINDS = ("rolling", "sliding", "resting")
+#: :data:`vbictl.profiles.grinding.GRIND_METHODS`
+GRIND_METHODS = ("optimal", "iterative", "unconstrained")
+#: :data:`vbictl.profiles.roughness.IRI_INIT_OPTIONS`
+IRI_INIT_OPTIONS = ("e1926", "getpi", "0.5s")
+#: The names of :func:`vbictl.assessment.builtin_vehicles`
+BUILTIN_VEHICLES = ("test-truck", "golden-car", "truck-2.8hz", "truck-10.5hz", "benchmark-truck")
 
 #: The one rule for numbers on the command line, in ``vbictl --help`` and each
 #: sub-command's description; every option's help says which side of it the option is.
@@ -82,6 +93,8 @@ def read_profile_file(path, args) -> list:
     Files ending in ``.erd`` are UMTRI ERD; anything else is a two-column CSV
     (distance, elevation) in ``--distance-unit``/``--elevation-unit`` (default in).
     """
+    from ..profiles.io import read_erd, read_profile_csv
+
     path = Path(path)
     resample = getattr(args, "resample", None)
     if path.suffix.lower() == ".erd":

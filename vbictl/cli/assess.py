@@ -11,13 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import bridges, examples
-from ..assessment import assess, builtin_vehicles, read_vehicles_csv
-from ..bridges import SimplySupportedBeam
-from ..profiles import iso8608_profile
-from ..simulate import LiftOffWarning
 from ..units import ft, inch
 from ._common import (
+    BUILTIN_VEHICLES,
     UNIT_RULE,
     add_machine_arguments,
     add_profile_file_arguments,
@@ -44,7 +40,7 @@ def register(subparsers) -> None:
     >>> args.example, args.speeds, args.approach, args.out
     (True, '30mph:70mph:5mph', '100ft', 'vbictl-assess')
     """
-    names = ", ".join(builtin_vehicles())
+    names = ", ".join(BUILTIN_VEHICLES)
     p = subparsers.add_parser(
         "assess", help="dynamic amplification of a bridge from a measured profile, and remedies",
         description="Assess a road profile on and before a bridge: IRI, straightedge compliance, "
@@ -171,6 +167,8 @@ def parse_speeds(text: str) -> np.ndarray:
 
 
 def _profiles(args) -> list:
+    from ..profiles import iso8608_profile
+
     if args.track is not None and (args.example or not str(args.profile).lower().endswith(".erd")):
         raise ValueError("--track applies to ERD files only")
     if args.example:
@@ -194,6 +192,9 @@ def _profiles(args) -> list:
 
 
 def _bridge(args):
+    from .. import bridges, examples
+    from ..bridges import SimplySupportedBeam
+
     given = [args.span, args.EI, args.mass, args.mass_per_length, args.frequency,
              args.midspan_stiffness, args.modes]
     if args.example and all(g is None for g in given):
@@ -246,6 +247,8 @@ def _bridge(args):
 
 
 def _vehicles(args) -> dict:
+    from ..assessment import builtin_vehicles, read_vehicles_csv
+
     fleet = {}
     if args.vehicles:
         fleet.update(read_vehicles_csv(args.vehicles))
@@ -273,6 +276,9 @@ def _target(text: str) -> float:
 
 
 def run(args) -> int:
+    from ..assessment import assess
+    from ..simulate import LiftOffWarning
+
     out_folder(args.out)
     profiles = _profiles(args)
     bridge = _bridge(args)

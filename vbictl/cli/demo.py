@@ -6,9 +6,6 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import examples
-from ..profiles import iso8608_profile
-from ..simulate import crossing_response
 from ..units import ft, inch, lbf, mph
 from ._common import UNIT_RULE, out_folder, quantity
 
@@ -31,6 +28,10 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    from .. import examples
+    from ..profiles import iso8608_profile
+    from ..simulate import crossing_response
+
     out_folder(args.out)
     if args.seed < 0:  # numpy's own words would not name the option
         raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")

@@ -10,9 +10,14 @@ import argparse
 
 import numpy as np
 
-from ..profiles.roughness import IRI_INIT_OPTIONS, continuous_iri, iri, mri
 from ..units import ft
-from ._common import UNIT_RULE, add_profile_file_arguments, quantity, read_profile_file
+from ._common import (
+    IRI_INIT_OPTIONS,
+    UNIT_RULE,
+    add_profile_file_arguments,
+    quantity,
+    read_profile_file,
+)
 
 
 def register(subparsers) -> None:
@@ -80,6 +85,8 @@ def run(args: argparse.Namespace) -> int:
       all       0.00    50.55  0.00
     0
     """
+    from ..profiles.roughness import continuous_iri, iri, mri
+
     tracks = read_profile_file(args.file, args)
     options = {"init": args.init, "moving_average": not args.no_moving_average,
                "unit": args.unit}

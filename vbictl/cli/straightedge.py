@@ -8,11 +8,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..profiles.grinding import GRIND_METHODS, grind
-from ..profiles.io import write_erd, write_profile_csv
-from ..profiles.straightedge import KINDS, check_straightedge
 from ..units import inch, parse_quantity
 from ._common import (
+    GRIND_METHODS,
+    STRAIGHTEDGE_KINDS,
     UNIT_RULE,
     add_machine_arguments,
     add_profile_file_arguments,
@@ -47,7 +46,7 @@ def register(subparsers) -> None:
                    help="straightedge length, with a unit (default 10ft)")
     p.add_argument("--tolerance", default="0.125in",
                    help="allowed deviation, with a unit (default 0.125in)")
-    p.add_argument("--kind", choices=KINDS, default="rolling",
+    p.add_argument("--kind", choices=STRAIGHTEDGE_KINDS, default="rolling",
                    help="straightedge definition (default rolling)")
     p.add_argument("--grind", choices=GRIND_METHODS,
                    help="simulate grinding with this method: optimal (the least material a "
@@ -65,6 +64,8 @@ def register(subparsers) -> None:
 
 
 def _write(path: Path, profiles: list, args) -> None:
+    from ..profiles.io import write_erd, write_profile_csv
+
     units = {"distance_unit": args.distance_unit or "in",
              "elevation_unit": args.elevation_unit or "in"}
     if path.suffix.lower() == ".erd":
@@ -78,6 +79,9 @@ def _write(path: Path, profiles: list, args) -> None:
 
 def run(args) -> int:
     """Print the report; returns 0 when every track passes (or was ground), 1 otherwise."""
+    from ..profiles.grinding import grind
+    from ..profiles.straightedge import check_straightedge
+
     if args.out is not None:
         out_folder(args.out)
     length = quantity(args.length, "--length", "length", positive=True)
