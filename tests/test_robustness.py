@@ -96,3 +96,20 @@ def test_profile_files(tmp_path):
     vb.write_erd(erd, [vb.Profile(np.linspace(0, 0.01, 50), 0.25, name="L")])
     erd.write_bytes(b"\xef\xbb\xbf" + erd.read_bytes())
     assert len(vb.read_erd(erd)[0]) == 50
+
+
+@pytest.mark.parametrize("build, words", [
+    (lambda: vb.SimplySupportedBeam(20.0, 1e9, 1e3, damping_ratio="abc"),
+     "damping_ratio must be an array of real numbers, got strings"),
+    (lambda: vb.SimplySupportedBeam(20.0, 1e9, 1e3, damping_ratio=None),
+     "damping_ratio must be an array of real numbers, got None"),
+    (lambda: vb.ContinuousBeam([20.0], EI="3", mass_per_length=1e3), "EI must be an array"),
+    (lambda: vb.ContinuousBeam([20.0], EI=True, mass_per_length=1e3), "got booleans"),
+    (lambda: vb.SimplySupportedBeam.from_midspan_stiffness(
+        20.0, 3.0, 1e7, calibration=np.array(["beam"])), "calibration must be one of"),
+])
+def test_model_parameters_are_named_when_wrong(build, words):
+    # Issue 17: "could not convert string to float" without the name, None read as nan,
+    # EI="3" and EI=True accepted, an array calibration tripping numpy's truth value.
+    with pytest.raises(TypeError, match=words):
+        build()

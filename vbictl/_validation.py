@@ -97,7 +97,10 @@ def finite_array(name: str, value, *, ndim: int | None = None, min_size: int = 0
 
 
 def choice(name: str, value, options) -> str:
-    """One of a fixed set of strings."""
+    """One of a fixed set of strings (an array is refused: ``"beam" in`` it is elementwise)."""
+    if not isinstance(value, str) and all(isinstance(o, str) for o in options):
+        raise TypeError(f"{name} must be one of {', '.join(map(repr, options))}; got "
+                        f"{type(value).__name__} {value!r}")
     if value not in options:
         raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}; got {value!r}")
     return value

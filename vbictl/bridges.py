@@ -25,7 +25,9 @@ __all__ = ["Bridge", "ContinuousBeam", "LumpedBridge", "SimplySupportedBeam",
 
 def _one_or_each(name: str, value, count: int, item: str) -> np.ndarray:
     """``value`` as ``count`` floats: one number for all, or one per ``item``."""
-    arr = np.atleast_1d(np.asarray(value, dtype=float)).ravel()
+    # finite_array names the parameter for a string, a boolean or None (np.asarray would
+    # read "3" as 3.0 and None as nan)
+    arr = np.atleast_1d(check.finite_array(name, value)).ravel()
     if arr.size == 1:
         return np.full(count, arr[0])
     if arr.size != count:
