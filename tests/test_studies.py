@@ -177,3 +177,16 @@ def test_bad_study_arguments():
         monte_carlo(3, SMALL, vary="offset")
     with pytest.raises(ValueError, match="n_samples"):
         monte_carlo(0, SMALL)
+
+
+def test_generated_profiles_are_cached_within_bounds():
+    # Issue 17: the scenario kept every generated profile, one per Monte Carlo realisation
+    # (24 KB a sample: 3 GB at 10^5); it keeps the most recently used PROFILE_CACHE.
+    s = Scenario(span=20.0, approach=8.0, iri=100.0, profile_dx=0.5)
+    first = s.build(realisation=0)[2]
+    for r in range(1, studies.PROFILE_CACHE + 20):
+        s.build(realisation=r)
+    assert len(s._cache) == studies.PROFILE_CACHE
+    again = s.build(realisation=0)[2]  # evicted, generated again: the same road
+    np.testing.assert_array_equal(again.elevation, first.elevation)
+    assert s.build(realisation=0)[2] is again  # and now cached

@@ -229,13 +229,19 @@ def _memory_limit() -> int:
         return 8 << 30
 
 
-def _check_size(bridge, vehicle, x_end, h_max, n_breakpoints, members=1):
-    """Refuse, before allocating, a grid whose tables cannot fit (naming what to change)."""
+def _check_size(bridge, vehicle, x_end, h_max, n_breakpoints, members=1, profiles=1,
+                full=True):
+    """Refuse, before allocating, a grid whose tables cannot fit (naming what to change).
+
+    ``profiles``: how many members carry their own profile tables; ``full``: every node's
+    states and signals are recorded (a single crossing), not only running extremes.
+    """
     nodes = float(np.ceil(x_end / h_max)) + n_breakpoints
     n, na = bridge.n_modes, vehicle.n_axles
     nv = vehicle.n_states
     # shape tables (3 stages x 2), profile tables, the recorded states and signals
-    per_node = 8 * (6 * na * n + 6 * na * members + 3 * members * (2 * n + nv + 3 * na + 2))
+    per_node = 8 * (6 * na * n + 6 * na * profiles
+                    + (3 * members * (2 * n + nv + 3 * na + 2) if full else 0))
     need = nodes * per_node
     limit = _memory_limit()
     if need > limit:
@@ -248,11 +254,13 @@ def _check_size(bridge, vehicle, x_end, h_max, n_breakpoints, members=1):
 
 
 def _geometry(bridge, vehicle, profiles, bridge_start, x_end, h_max, output_points,
-              members=1):
+              members=1, full=True):
     axles = _axles(vehicle)
     off, rho = axles
-    points = _breakpoints(bridge, profiles, axles, bridge_start, x_end)
-    _check_size(bridge, vehicle, x_end, h_max, points.size, members)
+    # profiles on the same stations share their breakpoints: count each station once
+    points = np.unique(_breakpoints(bridge, profiles, axles, bridge_start, x_end))
+    n_profiles = len(profiles) if isinstance(profiles, list) else 1
+    _check_size(bridge, vehicle, x_end, h_max, points.size, members, n_profiles, full)
     x = _position_grid(x_end, h_max, points)
     xs = _stage_positions(x)
     s = rho * xs[..., None] - off - bridge_start  # (3, S, na)
@@ -916,7 +924,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     for p in distinct:
         _check_coverage(p, _axles(ref_v), x_end)
     x, xs, axles, phi, dphi, pts = _geometry(ref_b, ref_v, distinct, bridge_start, x_end,
-                                               h_max, output_points, members=B)
+                                               h_max, output_points, members=B, full=False)
     tables = [_profile_tables(p, xs, axles) for p in
               (profile_list[:1] if shared_profile else profile_list)]
     r = np.stack([t[0] for t in tables], axis=2)

@@ -53,6 +53,9 @@ from .vehicles import SprungMass
 
 __all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "Scenario", "monte_carlo", "summarize", "sweep"]
 
+#: Generated profiles a :class:`Scenario` keeps for reuse (the most recently used).
+PROFILE_CACHE = 64
+
 #: Cells per vectorised batch by default: per crossing, batches of 512 ran 1.3x faster
 #: than batches of 4096 (whose working set outgrows the CPU's caches) and 1.08x
 #: faster than batches of 256 (fixed costs per batch), on a 16,384-cell sweep.
@@ -187,10 +190,14 @@ class Scenario:
             # lines, so the length is part of the key)
             key = (float(p.iri), p.iri_unit, float(p.waviness), int(p.realisation),
                    int(p.seed), float(p.profile_dx), self._length(p))
-            base = self._cache.get(key)
+            base = self._cache.pop(key, None)
             if base is None:
                 base = self._generate(p)
-                self._cache[key] = base
+            # most recently used last; a Monte Carlo draws a new realisation per sample, so
+            # the cache is bounded (it held every profile: 24 KB a sample, 3 GB at 10^5)
+            self._cache[key] = base
+            while len(self._cache) > PROFILE_CACHE:
+                self._cache.pop(next(iter(self._cache)))
         if p.offset:
             return base.shift(-check.nonnegative("offset", p.offset))
         return base
