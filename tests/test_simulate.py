@@ -474,3 +474,15 @@ def test_oversized_simulations_are_refused_before_allocating(kwargs, words):
     assert words in str(err.value) and "limit" in str(err.value)
     with pytest.raises(ValueError, match="samples"):
         vb.iso8608_profile(1e9, 0.01, road_class="A")
+
+
+def test_reference_method_shows_its_progress(capsys):
+    # Issue 17: the python-control path ran for minutes with no sign of life.
+    b = vb.SimplySupportedBeam.from_frequency(10.0, 4.0, mass=2e4)
+    truck = vb.SprungMass.from_frequency(1e4, 3.0, 0.1)
+    ref = vb.crossing_response(b, truck, speed=20.0, method="reference", show_progress=True)
+    err = capsys.readouterr().err
+    assert "reference (python-control)" in err and "s simulated" in err
+    fast = vb.crossing_response(b, truck, speed=20.0)
+    assert np.max(np.abs(ref.displacement - fast.displacement)) <= 1e-5 * np.max(
+        np.abs(ref.displacement))

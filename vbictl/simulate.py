@@ -647,7 +647,8 @@ def _static_references(bridges, vehicles, loads, K, static, pts) -> np.ndarray:
 def crossing_response(bridge, vehicle, profile=None, speed=None, *, bridge_start=0.0,
                       duration=None, until="exit", dt=None, initial_state=None,
                       output_points=None, method="fast",
-                      solve_ivp_kwargs=None, backend="auto") -> CrossingResponse:
+                      solve_ivp_kwargs=None, backend="auto",
+                      show_progress: bool | None = None) -> CrossingResponse:
     """Simulate one vehicle crossing a bridge over a road profile.
 
     Parameters
@@ -696,6 +697,9 @@ def crossing_response(bridge, vehicle, profile=None, speed=None, *, bridge_start
         With ``method="fast"``: the engine's implementation -- the numba kernel
         (``pip install vbictl[fast]``), the pure-numpy loop, or numba when it
         is importable. They agree to rounding (see ``docs/performance.md``).
+    show_progress : bool or None
+        With ``method="reference"``, which can take minutes: a progress bar (tqdm) of the
+        simulated time; ``None`` shows it only on a terminal.
 
     Returns
     -------
@@ -733,7 +737,7 @@ def crossing_response(bridge, vehicle, profile=None, speed=None, *, bridge_start
     r, g = _profile_tables(profile, xs, axles)
     if method == "reference":
         resp = _reference(bridge, vehicle, profile, speed, bridge_start, x, y0, pts,
-                          labels, inputs, solve_ivp_kwargs)
+                          labels, inputs, solve_ivp_kwargs, show_progress)
         resp._set_left_limits(*_left_limits(lm, block, accel, speed, resp.x.T, phi[2], dphi[2],
                                             r[2], g[2]))
         return resp
@@ -788,7 +792,9 @@ def _labels(bridge, vehicle, pts):
 
 
 def _reference(bridge, vehicle, profile, speed, bridge_start, x, y0, pts, labels, inputs,
-               solve_ivp_kwargs):
+               solve_ivp_kwargs, show_progress=None):
+    from tqdm.auto import tqdm
+
     from .coupling import interconnect
 
     sys = interconnect(bridge, vehicle, speed, bridge_start=bridge_start, output_points=pts)
@@ -806,8 +812,26 @@ def _reference(bridge, vehicle, profile, speed, bridge_start, x, y0, pts, labels
     u = np.concatenate([r, speed * g], axis=1).T
     options = {"rtol": 1e-10, "atol": 1e-14, "max_step": float(np.max(np.diff(t_nodes)))}
     options.update(solve_ivp_kwargs or {})
-    resp = ct.input_output_response(sys, t_in, u, X0=y0, t_eval=t_nodes,
-                                    solve_ivp_method="DOP853", solve_ivp_kwargs=options)
+    # python-control's integration can run for minutes: show how far it has come, by the time
+    # its right-hand side is asked for (the solver only moves forward through accepted steps)
+    total = float(t_nodes[-1])
+    bar = tqdm(total=total, desc="reference (python-control)", unit="s", leave=False,
+               bar_format="{l_bar}{bar}| {n:.3g}/{total:.3g} s simulated [{elapsed}<{remaining}]",
+               disable=None if show_progress is None else not show_progress)
+    rhs, seen = sys._rhs, [0.0]
+
+    def tracked(t, x, u):
+        if t > seen[0] + 1e-3 * total:
+            bar.update(t - seen[0])
+            seen[0] = t
+        return rhs(t, x, u)
+
+    sys._rhs = tracked
+    try:
+        resp = ct.input_output_response(sys, t_in, u, X0=y0, t_eval=t_nodes,
+                                        solve_ivp_method="DOP853", solve_ivp_kwargs=options)
+    finally:
+        bar.close()
     if not resp.success:  # pragma: no cover - solver failure is reported, not hidden
         raise RuntimeError(f"reference solver failed: {resp.message}")
     order = [sys.output_labels.index(lab) for lab in labels["outputs"]]

@@ -554,7 +554,8 @@ def monte_carlo(n_samples: int, scenario: Scenario | None = None, *, vary=("phas
             raise ValueError(f"offset_range must be (min, max) with min <= max, got "
                              f"{tuple(offset_range)!r}")
         # Drawn on the profile's sample grid: every sample of the batch then shares one
-        # integration grid, so a sample equals its own single crossing exactly.
+        # integration grid, so a sample equals its own single crossing to rounding (1e-14:
+        # a batch, or another chunk size, sums in another order).
         dx = scenario.profile.dx if scenario.profile is not None else scenario.profile_dx
         offsets = np.round(rng.uniform(lo, hi, n) / dx) * dx
     else:
