@@ -486,3 +486,16 @@ def test_reference_method_shows_its_progress(capsys):
     fast = vb.crossing_response(b, truck, speed=20.0)
     assert np.max(np.abs(ref.displacement - fast.displacement)) <= 1e-5 * np.max(
         np.abs(ref.displacement))
+
+
+def test_batch_of_own_profiles_runs_in_groups_with_the_same_results(monkeypatch):
+    # Issue 17: a profile per member cost ~150 KB a member at once (3.5 GB at 20,000); the
+    # members now run in groups whose tables fit TABLE_BYTES, with identical results.
+    b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4)
+    truck = vb.SprungMass.from_frequency(1e4, 3.0, 0.1)
+    roads = [vb.iso8608_profile(30.0, 0.1, road_class="B", seed=k) for k in range(7)]
+    whole = vb.batch_crossings(b, truck, roads, np.full(7, 20.0), bridge_start=5.0)
+    monkeypatch.setattr(vb.simulate, "TABLE_BYTES", 1)  # one member per group
+    grouped = vb.batch_crossings(b, truck, roads, np.full(7, 20.0), bridge_start=5.0)
+    for key in ("daf", "max_contact_force", "min_contact_force", "final_state"):
+        np.testing.assert_array_equal(grouped[key], whole[key])

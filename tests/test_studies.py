@@ -190,3 +190,11 @@ def test_generated_profiles_are_cached_within_bounds():
     again = s.build(realisation=0)[2]  # evicted, generated again: the same road
     np.testing.assert_array_equal(again.elevation, first.elevation)
     assert s.build(realisation=0)[2] is again  # and now cached
+
+
+def test_resume_with_another_chunk_size_is_refused(tmp_path):
+    # 13 cells make 3 chunks of 5 or of 6: same count, other cells in each chunk
+    grid = {"bridge_frequency": np.linspace(2.0, 5.0, 13).tolist()}
+    sweep(grid, SMALL, dt=DT, chunk_size=5, checkpoint=tmp_path)
+    with pytest.raises(ValueError, match="different sweep"):
+        sweep(grid, SMALL, dt=DT, chunk_size=6, checkpoint=tmp_path)

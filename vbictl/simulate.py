@@ -42,6 +42,9 @@ __all__ = ["crossing_response", "batch_crossings", "CrossingResponse", "BatchRes
 #: and the coarsest accepted (RK4 phase error per step ~ (w dt)^5 / 120).
 STEPS_PER_PERIOD_DEFAULT = 50
 STEPS_PER_PERIOD_MIN = 8
+#: The most memory (bytes) the per-member profile tables of one engine run may take; a
+#: batch of members with their own profiles runs in groups that fit.
+TABLE_BYTES = 256 << 20
 
 
 class LiftOffWarning(UserWarning):
@@ -949,10 +952,6 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
         _check_coverage(p, _axles(ref_v), x_end)
     x, xs, axles, phi, dphi, pts = _geometry(ref_b, ref_v, distinct, bridge_start, x_end,
                                                h_max, output_points, members=B, full=False)
-    tables = [_profile_tables(p, xs, axles) for p in
-              (profile_list[:1] if shared_profile else profile_list)]
-    r = np.stack([t[0] for t in tables], axis=2)
-    g = np.stack([t[1] for t in tables], axis=2)
     # the start is shared geometry: the shapes once, the road once per distinct profile
     start = _StartContact.of(ref_b, ref_v, bridge_start)
     road0 = {id(p): _profile_tables(p, np.array([0.0]), start.axles) for p in distinct}
@@ -965,16 +964,34 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     y0 = np.stack([start.state(v, lm.A.shape[0], *(t[0] for t in road0[id(p)]), s_, row)
                    for v, lm, p, s_, row in zip(vehicle_list, lms, profile_list, speeds, rows,
                                                 strict=True)])
-    problem = _engine.EngineProblem(
-        h=np.diff(x), phi=phi, dphi=dphi, r=r, g=g, phi_out=ref_b.mode_shapes(pts),
-        M=M, C=C, K=K, speed=speeds, vehicle=V, accel=np.stack([blk[1] for blk in blocks]),
-        W=np.stack([lm.static_load for lm in lms]), y0=y0)
+    W = np.stack([lm.static_load for lm in lms])
+    accel = np.stack([blk[1] for blk in blocks])
     mask = _window_mask(x - bridge_start, window, ref_b.length)
     if not mask.any():  # as CrossingResponse.daf: a DAF over no time point is undefined
         raise ValueError(f"window {window!r} contains no time point of these crossings")
-    out = _engine.run(problem, record="summary", window=mask, backend=backend)
+    # Members with their own profiles carry their own tables (r and g at three stages:
+    # 48 bytes per node and axle, 240 KB a member at 5,000 nodes): they run in groups
+    # whose tables stay within TABLE_BYTES, so memory does not grow with the batch.
+    if shared_profile:
+        shared = _profile_tables(profile_list[0], xs, axles)
+        step = B
+    else:
+        step = max(1, int(TABLE_BYTES // (48 * xs.shape[1] * axles[0].size)))
+    outs = []
+    for b0 in range(0, B, step):
+        sl = slice(b0, b0 + step)
+        tables = [shared] if shared_profile else [_profile_tables(p, xs, axles)
+                                                   for p in profile_list[sl]]
+        problem = _engine.EngineProblem(
+            h=np.diff(x), phi=phi, dphi=dphi, r=np.stack([t[0] for t in tables], axis=2),
+            g=np.stack([t[1] for t in tables], axis=2), phi_out=ref_b.mode_shapes(pts),
+            M=M[sl], C=C[sl], K=K[sl], speed=speeds[sl], vehicle=V[sl], accel=accel[sl],
+            W=W[sl], y0=y0[sl])
+        outs.append(_engine.run(problem, record="summary", window=mask, backend=backend))
+    out = outs[0] if len(outs) == 1 else {k: np.concatenate([o[k] for o in outs], axis=0)
+                                          for k in outs[0]}
     check.choice("static", static, ("model", "beam"))
-    statics = _nonzero_static(_static_references(bridge_list, vehicle_list, problem.W, K,
+    statics = _nonzero_static(_static_references(bridge_list, vehicle_list, W, K,
                                                  static, pts), pts, ref_b)
 
     def squeeze(a):

@@ -323,7 +323,7 @@ def _run_cells(scenario, cells, options, *, chunk_size, client, checkpoint, show
     store = None
     if checkpoint is not None:
         store = _Checkpoint(Path(checkpoint), _definition_hash(scenario, cells, options),
-                            len(chunks))
+                            len(chunks), chunk_size)
         results.update(store.load())
     todo = [i for i in range(len(chunks)) if i not in results]
     from tqdm.auto import tqdm
@@ -446,11 +446,12 @@ def _python(v):
 class _Checkpoint:
     """Finished chunks of a sweep, one ``.npz`` file each, tied to the sweep's definition."""
 
-    def __init__(self, folder: Path, digest: str, n_chunks: int):
+    def __init__(self, folder: Path, digest: str, n_chunks: int, chunk_size: int):
         self.folder, self.digest = folder, digest
         folder.mkdir(parents=True, exist_ok=True)
         manifest = folder / "manifest.json"
-        info = {"definition": digest, "chunks": n_chunks}
+        # the chunk size too: 13 cells make 3 chunks of 5 or of 6, with other cells in each
+        info = {"definition": digest, "chunks": n_chunks, "chunk_size": chunk_size}
         if manifest.exists():
             try:
                 old = json.loads(manifest.read_text())
