@@ -198,3 +198,28 @@ def test_resume_with_another_chunk_size_is_refused(tmp_path):
     sweep(grid, SMALL, dt=DT, chunk_size=5, checkpoint=tmp_path)
     with pytest.raises(ValueError, match="different sweep"):
         sweep(grid, SMALL, dt=DT, chunk_size=6, checkpoint=tmp_path)
+
+
+def test_two_writers_on_one_checkpoint(tmp_path):
+    # Issue 17: two processes on one checkpoint shared a temporary name and one died. Each
+    # chunk is now written under a name of its own and renamed atomically: both finish, with
+    # the same results, and no temporary file is left.
+    import subprocess
+    import sys
+    import textwrap
+
+    code = textwrap.dedent(f"""
+        import numpy as np
+        from vbictl.studies import Scenario, sweep
+        s = Scenario(span=20.0, approach=8.0, bridge_mass=6e4, vehicle_mass=4e3, speed=18.0,
+                     iri=150.0, waviness=2.0, profile_dx=0.1)
+        ds = sweep({{"bridge_frequency": [2.0, 2.5, 3.0, 3.5, 4.0, 4.5]}}, s, dt=1 / 250,
+                   chunk_size=1, checkpoint={str(tmp_path)!r})
+        print(repr(ds["daf"].values.tolist()))
+    """)
+    procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    outs = [p.communicate(timeout=600) for p in procs]
+    assert all(p.returncode == 0 for p in procs), [err[-500:] for _, err in outs]
+    assert outs[0][0] == outs[1][0]
+    assert not list(tmp_path.glob(".chunk-*"))
