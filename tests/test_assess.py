@@ -257,6 +257,8 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
     # issue 17: these were tracebacks (MemoryError) or argparse's words
     (["--example", "--speeds", "30mph:70mph:1e-9mph"], "at most 10000"),
     (["--example", "--segment-length", "1e-9ft"], "at least the profile's spacing"),
+    (["--example", "--span", "140ft", "--frequency", "3Hz", "--mass", "2000slinch",
+      "--modes", "100000", "--no-remedies"], "100000 mode(s)"),
     (["--example", "--span", "140ft", "--frequency", "-3Hz", "--mass", "1e5kg"],
      "--frequency must be > 0"),
     (["--example", "--target", "fast"], "--target"),

@@ -42,6 +42,8 @@ __all__ = ["crossing_response", "batch_crossings", "CrossingResponse", "BatchRes
 #: and the coarsest accepted (RK4 phase error per step ~ (w dt)^5 / 120).
 STEPS_PER_PERIOD_DEFAULT = 50
 STEPS_PER_PERIOD_MIN = 8
+#: Above this many coupled states the highest frequency is the bridge's own (no eigen-solve).
+MAX_EIGEN_STATES = 1000
 #: The most memory (bytes) the per-member profile tables of one engine run may take; a
 #: batch of members with their own profiles runs in groups that fit.
 TABLE_BYTES = 256 << 20
@@ -83,6 +85,12 @@ def _highest_frequency(bridge, vehicle, speed) -> float:
 def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds) -> np.ndarray:
     """:func:`_highest_frequency` of every member of a batch sharing ``bridge``'s geometry."""
     fmax = np.max(np.sqrt(K / M), axis=1) / (2 * np.pi)
+    nx = 2 * M.shape[1] + blocks.shape[-2] - axles[0].size
+    if nx > MAX_EIGEN_STATES:
+        # an eigen-solve of this size takes minutes (and (2n)^2 memory): the highest modes of
+        # so many are the bridge's own, far above the vehicle's, so fmax stands (the grid it
+        # implies is then refused by the size check, naming n_modes)
+        return fmax
     off, rho = axles
     for s_front in (-1.0, bridge.length / 2):
         s = rho * s_front - off
