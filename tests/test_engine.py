@@ -33,9 +33,10 @@ SUMMARY_KEYS = ("w_max", "w_min", "w_max_window", "w_min_window", "contact_max",
                 "final_state")
 
 
-def synthetic_problem(B, n, na, S=400, per_member_profile=False, seed=0):
+def synthetic_problem(B, n, na, S=400, per_member_profile=False, seed=0, n_out=2):
     """An engine problem written from the equations: B members, n simply supported modes,
-    na independent sprung masses 6 m apart, a rough road; parameters drawn per member."""
+    na independent sprung masses 6 m apart, a rough road; parameters drawn per member;
+    deflection read at midspan (and, with ``n_out=2``, at the quarter point)."""
     rng = np.random.default_rng(seed)
     L, bridge_start = 20.0, 4.0
     offsets = 6.0 * np.arange(na)
@@ -73,7 +74,8 @@ def synthetic_problem(B, n, na, S=400, per_member_profile=False, seed=0):
     y0 = np.zeros((B, 2 * n + nv))
     y0[:, :n] = rng.normal(0, 1e-4, (B, n))
     return _engine.EngineProblem(
-        h=h, phi=phi, dphi=dphi, r=r, g=gr, phi_out=np.sin(j * np.pi * np.array([[0.5], [0.25]])),
+        h=h, phi=phi, dphi=dphi, r=r, g=gr,
+        phi_out=np.sin(j * np.pi * np.array([[0.5], [0.25]]))[:n_out],
         M=M, C=C, K=K, speed=rng.uniform(10.0, 30.0, B), vehicle=vehicle, accel=accel,
         W=m * g, y0=y0)
 
@@ -151,11 +153,16 @@ def test_moving_force_is_frybas_closed_form(backend):
 # -- equivalence across backends -----------------------------------------------------------------
 
 
+# Each generated kernel a test compiles costs 3 to 30 s of CPU on a cold cache (a clean
+# CI run), so the tests below share two written-out layouts: one mode, one axle, a shared
+# road and one output point (the layout of a SimplySupportedBeam under a SprungMass, which
+# the batch tests above compile too; four lanes), and three modes, two axles, a road per
+# member and two output points (one lane).
 @needs_numba
 @pytest.mark.parametrize("record", ["full", "summary"])
-@pytest.mark.parametrize("n,na,per_member", [(1, 1, False), (3, 2, True)])
-def test_numba_equals_numpy(record, n, na, per_member):
-    P = synthetic_problem(7, n, na, per_member_profile=per_member, seed=n + na)
+@pytest.mark.parametrize("n,na,per_member,n_out", [(1, 1, False, 1), (3, 2, True, 2)])
+def test_numba_equals_numpy(record, n, na, per_member, n_out):
+    P = synthetic_problem(7, n, na, per_member_profile=per_member, seed=n + na, n_out=n_out)
     window = np.zeros(P.h.size + 1, bool)
     window[P.h.size // 3: 2 * P.h.size // 3] = True
     a = _engine.run(P, record=record, window=window, backend="numpy")
@@ -211,7 +218,8 @@ def _member(P, idx):
 
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_batch_of_n_equals_n_single_runs_and_chunks(backend):
-    P = synthetic_problem(9, 2, 1, per_member_profile=True, seed=5)
+    # a road per member, so that chunks must slice the members' tables too
+    P = synthetic_problem(9, 3, 2, per_member_profile=True, seed=5)
     whole = _engine.run(P, record="summary", backend=backend)
     for i in range(9):
         one = _engine.run(_member(P, slice(i, i + 1)), record="summary", backend=backend)
@@ -225,8 +233,21 @@ def test_batch_of_n_equals_n_single_runs_and_chunks(backend):
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("record", ["full", "summary"])
+def test_the_engine_never_writes_into_its_problem(backend, record):
+    # One member, one lane: the batch-last view of y0 is contiguous, and the kernels once
+    # wrote the final state into it -- a second run of the problem started elsewhere.
+    P = synthetic_problem(1, 3, 2, seed=9)
+    before = {f: np.array(getattr(P, f), copy=True) for f in P.__dataclass_fields__}
+    first = _engine.run(P, record=record, backend=backend)
+    for f, value in before.items():
+        assert np.array_equal(getattr(P, f), value), f
+    assert_same(first, _engine.run(P, record=record, backend=backend), rtol=0.0)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
 def test_summary_is_the_extremes_of_the_full_record(backend):
-    P = synthetic_problem(5, 2, 2, seed=6)
+    P = synthetic_problem(5, 3, 2, per_member_profile=True, seed=6)
     S = P.h.size
     window = np.arange(S + 1) % 3 == 0
     full = _engine.run(P, record="full", backend=backend)

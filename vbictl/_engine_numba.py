@@ -261,7 +261,9 @@ def _generic_call(P, full: bool, window):
     def batch_last(a):
         return np.ascontiguousarray(np.moveaxis(np.asarray(a, dtype=float), 0, -1))
 
-    y = batch_last(P.y0)
+    # the state the kernel overwrites with the final state: always a copy (for one member
+    # the batch-last view of y0 is already contiguous, and the caller's y0 was overwritten)
+    y = np.array(np.moveaxis(P.y0, 0, -1), dtype=float, order="C")
     if full:
         ys, us, fs = np.empty((S + 1, y.shape[0], B)), np.empty((S + 1, nu, B)), \
             np.empty((S + 1, na, B))
@@ -534,7 +536,7 @@ def _special_call(P, window, key):
             a = np.take(a, take, axis=axis)
         return np.ascontiguousarray(np.moveaxis(a, axis, -1))
 
-    y = batch_last(P.y0)
+    y = np.array(batch_last(P.y0), order="C")  # a copy: the kernel writes the final state
     M = np.asarray(P.M, float)
     extremes = summary_extremes(P, Bpad, rows_first=True)
     window = np.ones(S + 1, dtype=np.bool_) if window is None else np.asarray(window, bool)
