@@ -170,6 +170,9 @@ def test_the_reference_path_is_python_control_from_start_state(case):
     # interconnect + control.input_output_response from X0 = start_state(...) is the
     # crossing: what crossing_response(method="reference") runs, done by hand
     bridge, truck, road = case
+    # the case's road sampled every 1 m, not 0.25 m: the solvers step through every kink of
+    # the linearly interpolated slope, and four times fewer halve this test (22 s -> 12 s)
+    road = vb.Profile(road.elevation[::4], dx=4 * road.dx)
     resp = vb.crossing_response(bridge, truck, road, SPEED, start="rest", method="reference")
     sys = vb.interconnect(bridge, truck, SPEED)
     t = resp.time
@@ -180,7 +183,7 @@ def test_the_reference_path_is_python_control_from_start_state(case):
     pc = ct.input_output_response(sys, t_in, u, t_eval=t, solve_ivp_method="DOP853",
                                   X0=vb.start_state(bridge, truck, road, SPEED, start="rest"),
                                   solve_ivp_kwargs={"rtol": 1e-10, "atol": 1e-14,
-                                                    "max_step": 0.25 / SPEED})
+                                                    "max_step": road.dx / SPEED})
     w = pc.outputs[sys.output_labels.index("deflection")]
     assert np.max(np.abs(w - resp.displacement)) <= 1e-7 * resp.max_displacement
 
