@@ -195,15 +195,38 @@ def _profile_psds(profiles, *, quantity="elevation", segment_length=None, overla
     if n_samples < 8:
         raise ValueError(f"profile needs at least 8 samples for a PSD, got {n_samples}")
     noverlap = min(round(overlap * nperseg), nperseg - 1)
-    n, pxx = signal.welch(np.stack([p.elevation for p in profiles]), fs=1.0 / first.dx,
-                          window=window, nperseg=nperseg, noverlap=noverlap, detrend=detrend,
-                          scaling="density", return_onesided=True, axis=-1)
+    n, pxx = _welch(np.stack([p.elevation for p in profiles]), first.dx, nperseg, noverlap,
+                    window, detrend)
     power = _WEIGHT_POWER[quantity]
     if power:
         pxx = pxx * (2 * np.pi * n) ** power
     metadata = {"segment_length": nperseg * first.dx, "window": window, "detrend": detrend}
     return [ProfileSpectrum(n=n, psd=row, quantity=quantity, name=p.name,
                             metadata=dict(metadata)) for p, row in zip(profiles, pxx)]
+
+
+def _welch(z, dx, nperseg, noverlap, window, detrend):
+    """``(n, psd)``: Welch's one-sided density of each row of ``z`` (samples ``dx`` apart).
+
+    The estimate of :func:`scipy.signal.welch` (segments ``nperseg - noverlap`` apart, as
+    many as fit; each detrended, windowed by ``get_window(window, nperseg)``; the mean of
+    their periodograms, scaled by ``1 / (fs sum(w^2))`` and doubled but at zero and
+    Nyquist), with the linear trend removed in closed form: scipy fits each segment's line
+    by least squares, which was 60 % of a Monte Carlo study's PSDs. Equal to scipy's to
+    rounding (``tests/test_spectral.py``).
+    """
+    step = nperseg - noverlap
+    n_seg = 1 + (z.shape[-1] - nperseg) // step
+    seg = np.lib.stride_tricks.sliding_window_view(z, nperseg, axis=-1)[..., ::step, :]
+    seg = seg[..., :n_seg, :] - seg.mean(axis=-1, keepdims=True)
+    if detrend == "linear":  # the least-squares line: t is orthogonal to the constant
+        t = np.arange(nperseg) - 0.5 * (nperseg - 1)
+        seg -= ((seg @ t) / (t @ t))[..., None] * t
+    win = signal.get_window(window, nperseg)
+    spectrum = np.fft.rfft(seg * win, axis=-1)
+    pxx = (spectrum.real ** 2 + spectrum.imag ** 2).mean(axis=-2) * (dx / (win @ win))
+    pxx[..., 1:(nperseg + 1) // 2] *= 2.0  # one-sided: all but zero and Nyquist
+    return np.fft.rfftfreq(nperseg, dx), pxx
 
 
 def octave_bands(spectrum: ProfileSpectrum, fraction: float = 1.0,
