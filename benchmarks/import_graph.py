@@ -1,4 +1,4 @@
-"""The intra-package import graph of vbictl, measured (issue 16).
+"""The intra-package import graph of vbictl, measured.
 
 Parses every ``vbictl/**/*.py`` with :mod:`ast` (nothing is imported) and prints
 
@@ -16,12 +16,19 @@ Levels are the layers of DESIGN.md 1 (and ``docs/api.md``), in the order data fl
                    (the package face: it loads names by ``importlib``, no static import)
     1 models       vehicles, bridges, modal, _opensees, _grillage, examples
     2 profiles     profiles/*, datasets (the profiles' reference data)
-    3 coupling     coupling
-    4 simulation   simulate, _crossing, _engine, _engine_numba, _jit, _linear_crossing
-    5 analysis     frequency, metrics
-    6 studies      studies, events, calibration, remedies
-    7 main job     assessment
-    8 presentation plotting/*, cli/*
+    3 crossing     _crossing (the simulation layer's base: grid, tables, start state and
+                   the one contact kinematics, which coupling and the engine both use)
+    4 coupling     coupling
+    5 analysis     frequency (pure LTI), metrics (static references, DAF windows)
+    6 simulation   simulate, _engine, _engine_numba, _jit, _linear_crossing
+    7 studies      studies, events, calibration, remedies
+    8 main job     assessment
+    9 presentation plotting/*, cli/*
+
+Analysis sits below simulation in the import graph although DESIGN.md's data flow reads
+"simulation -> metrics": a crossing's result measures its DAF with the metrics' windows
+and references, and the frequency tools analyse the LTI models without simulating, so
+neither imports a simulator (a speed map, which runs crossings, is a study).
 
 An import from level ``a`` to level ``b > a`` runs back up. One kind is by design and is
 counted apart: a compute module importing :mod:`vbictl.plotting` inside a function (the
@@ -49,10 +56,10 @@ LAYERS = (
     ("units", ("units", "_validation", "_backend", "_numba_codegen", "_lti", "_format", "")),
     ("models", ("vehicles", "bridges", "modal", "_opensees", "_grillage", "examples")),
     ("profiles", ("profiles", "datasets")),
+    ("crossing", ("_crossing",)),
     ("coupling", ("coupling",)),
-    ("simulation", ("simulate", "_crossing", "_engine", "_engine_numba", "_jit",
-                    "_linear_crossing")),
     ("analysis", ("frequency", "metrics")),
+    ("simulation", ("simulate", "_engine", "_engine_numba", "_jit", "_linear_crossing")),
     ("studies", ("studies", "events", "calibration", "remedies")),
     ("main job", ("assessment",)),
     ("presentation", ("plotting", "cli")),

@@ -550,14 +550,14 @@ def test_lift_off_warns_once_per_call():
 
 def test_member_tables_of_shared_grids_equal_each_members_own():
     # profiles on one sample grid are interpolated together: the same values as one by one
-    from vbictl.simulate import _member_tables, _profile_tables
+    from vbictl._crossing import member_tables, profile_tables
 
     roads = [vb.iso8608_profile(30.0, 0.1, road_class="B", seed=k) for k in range(3)]
     roads += [None, roads[1].shift(0.3), vb.iso8608_profile(31.0, 0.2, road_class="C", seed=9)]
     xs = np.sort(np.random.default_rng(0).uniform(5.0, 25.0, (3, 40)), axis=1)
     axles = (np.array([0.0, 4.0]), 1.0)
-    r, g = _member_tables(roads, xs, axles)
+    r, g = member_tables(roads, xs, axles)
     for i, road in enumerate(roads):
-        own_r, own_g = _profile_tables(road, xs, axles)
+        own_r, own_g = profile_tables(road, xs, axles)
         np.testing.assert_array_equal(r[:, :, i], own_r)
         np.testing.assert_array_equal(g[:, :, i], own_g)

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._backend import resolve_backend
+from ._crossing import contact_kinematics
 
 
 @dataclass
@@ -63,8 +64,8 @@ def _stage(P: EngineProblem, y, stage: int, k: int):
     na = P.W.shape[1]
     q, qd, xv = y[:, :n], y[:, n:2 * n], y[:, 2 * n:]
     phi, dphi = P.phi[stage, k], P.dphi[stage, k]
-    zc = P.r[stage, k] + q @ phi.T
-    zcd = P.speed[:, None] * (P.g[stage, k] + q @ dphi.T) + qd @ phi.T
+    zc, zcd = contact_kinematics(P.r[stage, k], P.g[stage, k], phi, dphi, q, qd,
+                                 P.speed[:, None])
     u = np.concatenate([xv, zc, zcd], axis=1)
     vf = np.einsum("bij,bj->bi", P.vehicle, u)
     dxv, f = vf[:, :-na], vf[:, -na:]

@@ -57,6 +57,8 @@ def _deriv(yt, s, k, b0, nt, n, nv, na, phi, dphi, r, g, spd, Minv, CM, KM,
     for c in range(nv):
         for bb in range(nt):
             u[c, bb] = yt[2 * n + c, bb]
+    # zc, zc_dot: mirrors contact_kinematics in _crossing.py (tests/test_crossing.py
+    # compares them); the sums run term by term, so they agree to rounding
     for i in range(na):
         if Bp == 1:
             ri = r[s, k, i, 0]
@@ -339,6 +341,8 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
         ``x`` is the lane suffix; ``Y`` the stage's state expressions.
         """
         out = []
+        # zc, zd: mirrors contact_kinematics in _crossing.py (tests/test_crossing.py
+        # evaluates these lines against it)
         for i in range(na):
             r = f"R[{s}, k, {i}, b{x}]" if per_member_profile else f"r{s}_{i}"
             g = f"G[{s}, k, {i}, b{x}]" if per_member_profile else f"g{s}_{i}"

@@ -27,17 +27,16 @@ import numpy as np
 from scipy import sparse
 
 from . import _engine
-from .simulate import (
-    _axles,
-    _check_coverage,
-    _check_models,
-    _check_start,
-    _geometry,
-    _initial_state,
-    _resolve_dt,
-    _window_mask,
-    _x_end,
+from ._crossing import (
+    axle_layout,
+    check_coverage,
+    check_models,
+    check_start,
+    geometry,
+    start_vector,
+    travel_end,
 )
+from .simulate import _resolve_dt, _window_mask
 
 __all__ = ["CrossingOperator"]
 
@@ -70,15 +69,15 @@ class CrossingOperator:
 
     def __init__(self, bridge, vehicle, profile, speed, *, bridge_start=0.0, until="exit",
                  dt=None, output_points=None, start="slope"):
-        _check_models(bridge, vehicle)
+        check_models(bridge, vehicle)
         self.bridge, self.vehicle, self.profile = bridge, vehicle, profile
         self.speed = float(speed)
         self.bridge_start = float(bridge_start)
-        x_end = _x_end(bridge, vehicle, self.speed, self.bridge_start, None, until, profile)
-        _check_coverage(profile, _axles(vehicle), x_end)
+        x_end = travel_end(bridge, vehicle, self.speed, self.bridge_start, None, until, profile)
+        check_coverage(profile, axle_layout(vehicle), x_end)
         dt = _resolve_dt(bridge, vehicle, self.speed, dt)
-        x, xs, axles, phi, dphi, pts = _geometry(bridge, vehicle, profile, self.bridge_start,
-                                                   x_end, self.speed * dt, output_points)
+        x, xs, axles, phi, dphi, pts = geometry(bridge, vehicle, profile, self.bridge_start,
+                                                  x_end, self.speed * dt, output_points)
         self.x, self.output_points = x, pts
         self.n_samples = len(profile)
         n = bridge.n_modes
@@ -130,9 +129,9 @@ class CrossingOperator:
         # the start state is linear in the samples under the axles at x = 0 (columns on demand)
         self._y0_cols = None
         self._scan = self._from_start = None
-        how = _check_start(start)
-        self._y0_of = lambda z: _initial_state(bridge, vehicle, _with(profile, z), v,
-                                               self.bridge_start, None, how)
+        how = check_start(start)
+        self._y0_of = lambda z: start_vector(bridge, vehicle, _with(profile, z), v,
+                                             self.bridge_start, None, how)
 
     # -- stage inputs ------------------------------------------------------------
     def _stage_inputs(self, z):
@@ -145,7 +144,7 @@ class CrossingOperator:
         interval under each axle at the start that the start state depends on (its
         elevation, and with ``start="slope"`` its slope; none for a given state)."""
         if self._y0_cols is None:
-            off, rho = _axles(self.vehicle)
+            off, rho = axle_layout(self.vehicle)
             j, _ = _interpolation(self.profile, -off)
             samples = np.unique(np.concatenate([j, j + 1]))
             zero = self._y0_of(np.zeros(self.n_samples))

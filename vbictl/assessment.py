@@ -54,6 +54,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _validation as check
+from ._crossing import check_start
 from ._validation import ParameterError, literal
 from .bridges import Bridge
 from .profiles import (
@@ -68,7 +69,7 @@ from .profiles import (
 )
 from .profiles.grinding import DEFAULT_MACHINE, GrindingInfeasible, GrindingMachine
 from .remedies import AASHTO_IM, grind_for_bridge, named_vehicles
-from .simulate import DAF_SENSES, LiftOffWarning, _check_start, batch_crossings, static_reference
+from .simulate import DAF_SENSES, LiftOffWarning, batch_crossings, static_reference
 from .units import ft, inch, mile, mph, parse_quantity, slinch
 from .units import g as _g
 from .vehicles import GoldenCar, SprungMass, Vehicle
@@ -1054,7 +1055,7 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
     v = np.unique(v)
     bridge_start = check.nonnegative("bridge_start", bridge_start)
     check.choice("static", static, ("model", "beam"))
-    _check_start(start)
+    check_start(start)
     check.choice("sense", sense, DAF_SENSES)
     segment_length = check.positive("segment_length", segment_length)
     continuous_iri_base = check.positive("continuous_iri_base", continuous_iri_base)

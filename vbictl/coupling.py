@@ -31,8 +31,8 @@ import control as ct
 import numpy as np
 
 from . import _validation as check
+from ._crossing import check_models, contact_kinematics
 from ._lti import indexed as _indexed
-from .simulate import _check_models
 from .vehicles import PAIR_INPUTS
 
 __all__ = ["interconnect"]
@@ -78,7 +78,7 @@ def interconnect(bridge, vehicle, speed, bridge_start=0.0, output_points=None,
     >>> bool(resp.outputs[0].min() < 0)      # the bridge deflects downward
     True
     """
-    _check_models(bridge, vehicle)
+    check_models(bridge, vehicle)
     speed = check.positive("speed", speed)
     bridge_start = check.real("bridge_start", bridge_start)
     pts = bridge.check_output_points(output_points)
@@ -99,7 +99,8 @@ def interconnect(bridge, vehicle, speed, bridge_start=0.0, output_points=None,
         s = span_coordinate(t)
         phi, dphi = bridge.mode_shapes(s), (ratios * speed)[:, None] * bridge.mode_slopes(s)
         q, qd = u[2 * na:2 * na + n], u[2 * na + n:]
-        return np.concatenate([u[:na] + phi @ q, u[na:2 * na] + dphi @ q + phi @ qd])
+        # r_dot and dphi are time rates already: speed 1
+        return np.concatenate(contact_kinematics(u[:na], u[na:2 * na], phi, dphi, q, qd, 1.0))
 
     def load(t, x, u, params):
         phi = bridge.mode_shapes(span_coordinate(t))

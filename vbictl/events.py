@@ -27,10 +27,10 @@ import pandas as pd
 import scipy.linalg
 
 from . import _validation as check
+from ._crossing import check_models
 from .bridges import Bridge
 from .simulate import (
     CrossingResponse,
-    _as_profile,
     _LiftOffLog,
     _sensed_peak,
     _window_mask,
@@ -275,32 +275,6 @@ class _RigidRoad(Bridge):
         return self.bridge.output_station(point)
 
 
-def _contact_force_left(resp: CrossingResponse, profile) -> np.ndarray:
-    """Left limits of the contact force at each node of a crossing, ``(T, n_axles)``.
-
-    The engine records right limits; where the profile's slope or a mode's
-    slope jumps at a node, a damper's force jumps there too. Recomputed from the
-    recorded states with the model's equations (DESIGN.md 2) just before each node.
-    """
-    lm = resp.vehicle.linear_model()
-    x = resp.position
-    # One-sided like the engine's stage points: 1e-9 of the step before the node.
-    xl = np.concatenate([x[:1], x[1:] - 1e-9 * np.diff(x)])
-    stations = xl[:, None] - np.asarray(resp.vehicle.axle_offsets, float)
-    if profile is None:
-        r = g = np.zeros(stations.shape)
-    else:
-        r, g = profile.elevation_at(stations), profile.slope_at(stations)
-    s = stations - resp.bridge_start
-    phi, dphi = resp.bridge.mode_shapes(s), resp.bridge.mode_slopes(s)
-    n = resp.bridge.n_modes
-    q, qd = resp.modal_states[:, :n], resp.modal_states[:, n:]
-    zc = r + np.einsum("tij,tj->ti", phi, q)
-    zcd = resp.speed * (g + np.einsum("tij,tj->ti", dphi, q)) + np.einsum("tij,tj->ti", phi, qd)
-    f = resp.vehicle_states @ lm.Cf.T + zc @ lm.Dfz.T + zcd @ lm.Dfzd.T
-    return lm.static_load - f
-
-
 def _default_dt(bridge, vehicle, speed, dt):
     # The coupled crossing's own default (50 steps per period of the highest
     # coupled frequency), fixed so both runs share one grid.
@@ -463,10 +437,7 @@ def decoupled_response(bridge: Bridge, vehicle: Vehicle, profile=None, speed: fl
     >>> bool(abs(table.loc["contact force: vehicle only", "error (%)"]) < 5)
     True
     """
-    if not isinstance(bridge, Bridge):
-        raise TypeError(f"bridge must be a vbictl Bridge, got {type(bridge).__name__}")
-    if not isinstance(vehicle, Vehicle):
-        raise TypeError(f"vehicle must be a vbictl Vehicle, got {type(vehicle).__name__}")
+    check_models(bridge, vehicle)
     if np.any(np.asarray(vehicle.axle_speed_ratios) != 1.0):
         raise ValueError("decoupled_response needs every axle at the crossing speed; a "
                          "VehicleGroup with speed_ratios is not supported here")
@@ -491,13 +462,12 @@ def decoupled_response(bridge: Bridge, vehicle: Vehicle, profile=None, speed: fl
     load = {"axle_offsets": vehicle.axle_offsets, "bridge_start": coupled.bridge_start,
             "initial_state": y0[:2 * n], "output_points": coupled.output_points,
             "substeps": substeps}
-    road = _as_profile(profile)
     responses = []
     for run in (alone, coupled):
         forces = np.reshape(run.contact_force, (run.time.size, -1))
+        left = np.reshape(run.contact_force_left, (run.time.size, -1))
         responses.append(moving_load_response(bridge, run.time, forces, speed,
-                                              forces_left=_contact_force_left(run, road),
-                                              **load))
+                                              forces_left=left, **load))
     decoupled, coupled_force = responses
     return DecoupledResponse(coupled, alone, decoupled, coupled_force)
 

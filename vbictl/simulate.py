@@ -23,17 +23,30 @@ from __future__ import annotations
 
 import contextvars
 import warnings
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import control as ct
 import numpy as np
 
 from . import _engine
 from . import _validation as check
-from ._lti import indexed as _indexed
-from .bridges import Bridge, LumpedBridge, SimplySupportedBeam
-from .profiles import Profile
-from .vehicles import Vehicle
+from ._crossing import (
+    START_CONVENTIONS,
+    StartContact,
+    as_profile,
+    axle_layout,
+    check_coverage,
+    check_models,
+    check_shared_geometry,
+    check_start,
+    geometry,
+    left_limits,
+    member_tables,
+    profile_tables,
+    signal_labels,
+    start_vector,
+    travel_end,
+)
 
 __all__ = ["crossing_response", "batch_crossings", "CrossingResponse", "BatchResult",
            "LiftOffWarning", "time_step_limit", "default_time_step", "static_reference",
@@ -103,27 +116,11 @@ class _LiftOffLog:
             "that is not physical", LiftOffWarning, stacklevel=3)
 
 
-# --------------------------------------------------------------------------- inputs
-def _as_profile(profile) -> Profile | None:
-    if profile is None or isinstance(profile, Profile):
-        return profile
-    if isinstance(profile, tuple) and len(profile) == 2:
-        return Profile.from_samples(profile[0], profile[1])
-    raise TypeError("profile must be None (a smooth road), a vbictl.Profile or a "
-                    f"(distance, elevation) pair of arrays; got {type(profile).__name__}")
-
-
-def _check_models(bridge, vehicle):
-    if not isinstance(bridge, Bridge):
-        raise TypeError(f"bridge must be a vbictl Bridge, got {type(bridge).__name__}")
-    if not isinstance(vehicle, Vehicle):
-        raise TypeError(f"vehicle must be a vbictl Vehicle, got {type(vehicle).__name__}")
-
-
+# --------------------------------------------------------------------------- time step
 def _highest_frequency(bridge, vehicle, speed) -> float:
     """Highest natural frequency (Hz) of the coupled system, off the span and frozen at midspan."""
     block, _ = _engine.vehicle_block(vehicle.linear_model())
-    return float(_highest_frequencies(bridge, _axles(vehicle), bridge.modal_mass[None],
+    return float(_highest_frequencies(bridge, axle_layout(vehicle), bridge.modal_mass[None],
                                       bridge.modal_damping[None], bridge.modal_stiffness[None],
                                       block[None], np.array([speed]))[0])
 
@@ -204,189 +201,6 @@ def _dt_from_frequency(fmax, dt) -> float:
     return dt
 
 
-def _position_grid(x_end, h_max, breakpoints) -> np.ndarray:
-    """Front-axle stations from 0 to ``x_end``: every breakpoint, intervals split to <= h_max."""
-    pts = np.asarray(breakpoints, dtype=float)
-    pts = np.unique(np.concatenate([[0.0, x_end], pts[(pts > 0) & (pts < x_end)]]))
-    # Merge breakpoints closer than a tiny fraction of a step (rounding of
-    # station arithmetic), which would otherwise make zero-length steps.
-    keep = np.concatenate([[True], np.diff(pts) > 1e-9 * h_max])
-    pts = pts[keep]
-    pts[-1] = x_end
-    gaps = np.diff(pts)
-    counts = np.maximum(1, np.ceil(gaps / h_max - 1e-9).astype(int))
-    # every gap split into `count` equal steps, without a Python loop over the gaps
-    first = np.repeat(np.cumsum(counts) - counts, counts)
-    frac = (np.arange(counts.sum()) - first) / np.repeat(counts, counts)
-    return np.concatenate([np.repeat(pts[:-1], counts) + np.repeat(gaps, counts) * frac,
-                           [x_end]])
-
-
-def _axles(vehicle) -> tuple[np.ndarray, np.ndarray]:
-    """``(offsets, speed_ratios)`` of the axles: axle ``i`` is at road station
-    ``ratio_i x - offset_i`` when the reference point has travelled ``x = v t``."""
-    return (np.asarray(vehicle.axle_offsets, dtype=float),
-            np.asarray(vehicle.axle_speed_ratios, dtype=float))
-
-
-def _breakpoints(bridge, profiles, axles, bridge_start, x_end):
-    """Stations where an input of the step has a kink: span entry and exit of each axle, and
-    every sample of each profile (a Profile, None, or a list of them) under each axle."""
-    off, rho = axles
-    pts = [(bridge_start + off) / rho, (bridge_start + bridge.length + off) / rho]
-    if not isinstance(profiles, list):
-        profiles = [profiles]
-    for profile in profiles:
-        if profile is None:
-            continue
-        for o, r in zip(off, rho):
-            # Profile samples under this axle: its station r x - o on a sample.
-            k0 = max(0, int(np.floor((0.0 - o - profile.start) / profile.dx)))
-            k1 = min(len(profile) - 1,
-                     int(np.ceil((r * x_end - o - profile.start) / profile.dx)))
-            pts.append((profile.start + profile.dx * np.arange(k0, k1 + 1) + o) / r)
-    return np.concatenate([np.atleast_1d(p) for p in pts])
-
-
-def _stage_positions(x) -> np.ndarray:
-    """(3, S) front-axle stations of the RK4 stages: start+, middle, end-."""
-    h = np.diff(x)
-    delta = 1e-9 * h  # one-sided limits at the nodes, which sit on breakpoints
-    return np.stack([x[:-1] + delta, x[:-1] + 0.5 * h, x[1:] - delta])
-
-
-def _check_coverage(profile, axles, x_end):
-    off, rho = axles
-    lo, hi = float(np.min(-off)), float(np.max(rho * x_end - off))
-    if profile is not None and (lo < profile.start - 1e-9 or hi > profile.end + 1e-9):
-        raise ValueError(
-            f"profile {profile.name or ''} covers stations {profile.start:g} to {profile.end:g} m "
-            f"but the crossing needs {lo:g} to {hi:g} m (the vehicle starts at 0; "
-            f"lengthen the profile or shorten the crossing)".replace("  ", " "))
-
-
-def _profile_tables(profile, xs, axles):
-    """Elevation under each axle and its rate per unit reference travel,
-    ``ratio r'(station)`` (the time rate is ``v`` times this)."""
-    off, rho = axles
-    axle = rho * xs[..., None] - off  # (..., na)
-    if profile is None:
-        z = np.zeros(axle.shape)
-        return z, z
-    return profile.elevation_at(axle), rho * profile.slope_at(axle)
-
-
-def _member_tables(profiles, xs, axles):
-    """``(r, g)``, ``xs.shape + (members, na)``: :func:`_profile_tables` of each member's
-    own profile. Profiles on one sample grid (start, spacing, length: a Monte Carlo's
-    realisations) share the interval lookup, done once for the group, and are
-    interpolated together -- the same arithmetic on each sample, so the same values. The
-    arrays are views of members-last storage, the layout the compiled kernels read."""
-    off, rho = axles
-    r = np.zeros(xs.shape + (off.size, len(profiles)))
-    g = np.zeros_like(r)
-    groups: dict = {}
-    for i, p in enumerate(profiles):
-        if p is not None:  # a smooth road: zeros
-            groups.setdefault((p.start, p.dx, len(p)), []).append(i)
-    axle = rho * xs[..., None] - off  # (3, S, na)
-    for idx in groups.values():
-        first = profiles[idx[0]]
-        k, frac = first._interval(axle, "elevation_at")
-        e = np.stack([profiles[i].elevation for i in idx], axis=1)  # (samples, members)
-        ek = e[k]
-        where = idx if len(idx) < len(profiles) else slice(None)
-        r[..., where] = ek + frac[..., None] * (e[k + 1] - ek)
-        g[..., where] = rho * (np.diff(e, axis=0) / first.dx)[k]
-    return np.swapaxes(r, -1, -2), np.swapaxes(g, -1, -2)
-
-
-def _memory_limit() -> int:
-    """Bytes a single simulation may ask for: half the machine's memory (8 GiB if unknown)."""
-    import os
-
-    try:
-        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 2)
-    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
-        return 8 << 30
-
-
-def _check_size(bridge, vehicle, x_end, h_max, n_breakpoints, members=1, profiles=1,
-                full=True):
-    """Refuse, before allocating, a grid whose tables cannot fit (naming what to change).
-
-    ``profiles``: how many members carry their own profile tables; ``full``: every node's
-    states and signals are recorded (a single crossing), not only running extremes.
-    """
-    nodes = float(np.ceil(x_end / h_max)) + n_breakpoints
-    n, na = bridge.n_modes, vehicle.n_axles
-    nv = vehicle.n_states
-    # shape tables (3 stages x 2), profile tables, the recorded states and signals
-    per_node = 8 * (6 * na * n + 6 * na * profiles
-                    + (3 * members * (2 * n + nv + 3 * na + 2) if full else 0))
-    need = nodes * per_node
-    limit = _memory_limit()
-    if need > limit:
-        raise ValueError(
-            f"this simulation needs about {need / 2**30:.3g} GiB ({nodes:.3g} grid nodes: a "
-            f"position step of {h_max:.3g} m over {x_end:.4g} m of travel, {n} mode(s) x "
-            f"{na} axle(s), {members} member(s)); the limit is {limit / 2**30:.3g} GiB (half "
-            "this machine's memory). Raise dt or speed, shorten until/duration, keep fewer "
-            "n_modes or run fewer members at a time")
-
-
-def _geometry(bridge, vehicle, profiles, bridge_start, x_end, h_max, output_points,
-              members=1, full=True):
-    axles = _axles(vehicle)
-    off, rho = axles
-    # profiles on the same stations share their breakpoints: count each station once
-    points = np.unique(_breakpoints(bridge, profiles, axles, bridge_start, x_end))
-    n_profiles = len(profiles) if isinstance(profiles, list) else 1
-    _check_size(bridge, vehicle, x_end, h_max, points.size, members, n_profiles, full)
-    x = _position_grid(x_end, h_max, points)
-    xs = _stage_positions(x)
-    s = rho * xs[..., None] - off - bridge_start  # (3, S, na)
-    # d(phi)/d(reference travel): the engine multiplies by v for the convective term
-    phi, dphi = bridge.mode_shapes(s), rho[:, None] * bridge.mode_slopes(s)
-    return x, xs, axles, phi, dphi, bridge.check_output_points(output_points)
-
-
-def _x_end(bridge, vehicle, speed, bridge_start, duration, until, profile):
-    if duration is not None:
-        return check.positive("duration", duration) * speed
-    if isinstance(until, str):
-        check.choice("until", until, ("exit", "profile_end"))
-        off, rho = _axles(vehicle)
-        if until == "exit":
-            return float(np.max((bridge_start + bridge.length + off) / rho))
-        if profile is None:
-            raise ValueError("until='profile_end' needs a profile")
-        return float(np.min((profile.end + off) / rho))
-    return check.positive("until", until)
-
-
-#: The named starts of a crossing (see :func:`start_state`).
-START_CONVENTIONS = ("slope", "rest", "equilibrium")
-
-
-def _check_start(start, *, batch: bool = False):
-    """``start`` as a convention name or a float array (1-D; 2-D, one row per member, in a
-    batch); what each size means is checked where the state sizes are known."""
-    if isinstance(start, str):
-        if start not in START_CONVENTIONS:
-            raise ValueError(f"start must be one of {', '.join(map(repr, START_CONVENTIONS))} "
-                             f"or an array of states; got {start!r}")
-        return start
-    if start is None:
-        raise TypeError("start must be one of 'slope', 'rest', 'equilibrium' or an array of "
-                        "states, got None")
-    arr = check.finite_array("start", start)
-    if arr.ndim not in ((1, 2) if batch else (1,)):
-        rows = " (or 2-D, one row per member)" if batch else ""
-        raise ValueError(f"start must be a 1-D array of states{rows}, got shape {arr.shape}")
-    return arr
-
-
 def start_state(bridge, vehicle, profile=None, speed=None, *, bridge_start=0.0, start="slope",
                 initial_state=None) -> np.ndarray:
     """The full state a crossing starts from: bridge modal states, then vehicle states.
@@ -458,81 +272,11 @@ def start_state(bridge, vehicle, profile=None, speed=None, *, bridge_start=0.0, 
     >>> round(float(q / -b.static_deflection(truck.weight)), 9)  # statically deflected
     1.0
     """
-    _check_models(bridge, vehicle)
+    check_models(bridge, vehicle)
     speed = check.positive("speed", speed)
     bridge_start = check.real("bridge_start", bridge_start)
-    return _initial_state(bridge, vehicle, _as_profile(profile), speed, bridge_start,
-                          initial_state, _check_start(start))
-
-
-def _initial_state(bridge, vehicle, profile, speed, bridge_start, initial_state,
-                   start="slope"):
-    contact = _StartContact.of(bridge, vehicle, bridge_start)
-    r, g = _profile_tables(profile, np.array([0.0]), contact.axles)
-    lm = vehicle.linear_model()
-    return contact.state(vehicle, lm.A.shape[0], r[0], g[0], speed, initial_state, start,
-                         bridge.modal_stiffness, lm.static_load)
-
-
-@dataclass(frozen=True)
-class _StartContact:
-    """The axles' mode shapes at the start (front axle at ``x0``), shared by a batch."""
-
-    axles: tuple
-    n: int
-    phi: np.ndarray   # (na, n)
-    dphi: np.ndarray  # (na, n), times each axle's speed ratio
-
-    @classmethod
-    def of(cls, bridge, vehicle, bridge_start, x0=0.0):
-        axles = _axles(vehicle)
-        s = axles[1] * x0 - axles[0] - bridge_start
-        return cls(axles, bridge.n_modes, bridge.mode_shapes(s),
-                   axles[1][:, None] * bridge.mode_slopes(s))
-
-    def state(self, vehicle, nv, r0, g0, speed, initial_state, start, K, W):
-        """The full initial state (see :func:`start_state`): road ``r0`` and slope ``g0``
-        under the axles, modal stiffnesses ``K``, static axle loads ``W``; ``start`` already
-        through :func:`_check_start`."""
-        n = self.n
-        full = 2 * n + nv
-        bridge_state = None
-        if initial_state is not None:
-            init = check.finite_array("initial_state", initial_state, ndim=1)
-            if init.size == full:
-                if not (isinstance(start, str) and start == "slope"):
-                    raise ValueError(
-                        "initial_state is a full state (bridge and vehicle), which fixes the "
-                        "vehicle's start too: leave start at 'slope' or give initial_state "
-                        f"the bridge part only ({2 * n} values)")
-                return init.copy()
-            if init.size != 2 * n:
-                raise ValueError(
-                    f"initial_state must have {full} values (bridge and vehicle states) or "
-                    f"{2 * n} (bridge only; the vehicle then starts as start= says); got "
-                    f"{init.size}")
-            bridge_state = init
-        if not isinstance(start, str):
-            if start.size == full and bridge_state is None:
-                return start.astype(float).copy()
-            if start.size != nv:
-                raise ValueError(
-                    f"start must be 'slope', 'rest', 'equilibrium', the vehicle's {nv} states"
-                    + ("" if bridge_state is not None else f" or the full {full}-value state")
-                    + f"; got {start.size} values")
-            return np.concatenate([np.zeros(2 * n) if bridge_state is None else bridge_state,
-                                   start])
-        if bridge_state is not None:
-            q, qd = bridge_state[:n], bridge_state[n:]
-        elif start == "equilibrium":
-            # K q = Phi^T (f - W) with no dynamic force f: the model's static deflection
-            q, qd = -(self.phi.T @ np.asarray(W, float)) / K, np.zeros(n)
-        else:
-            q = qd = np.zeros(n)
-        zc = r0 + self.phi @ q
-        zcd = (speed * (g0 + self.dphi @ q) + self.phi @ qd if start == "slope"
-               else np.zeros(np.shape(zc)))
-        return np.concatenate([q, qd, vehicle.equilibrium_state(zc, zcd)])
+    return start_vector(bridge, vehicle, as_profile(profile), speed, bridge_start,
+                        initial_state, check_start(start))
 
 
 # --------------------------------------------------------------------------- results
@@ -921,7 +665,7 @@ def static_reference(bridge, vehicle, static: str, at: float) -> float:
     2.0833
     """
     check.choice("static", static, ("model", "beam"))
-    s = _static_positions(bridge.length, _axles(vehicle), bridge.output_station(at))
+    s = _static_positions(bridge.length, axle_layout(vehicle), bridge.output_station(at))
     w = np.sum(vehicle.linear_model().static_load * bridge.influence(s, at, static=static),
                axis=1)
     return float(np.max(np.abs(w)))
@@ -951,7 +695,7 @@ def _static_references(bridges, vehicles, loads, K, static, pts) -> np.ndarray:
     if static == "beam":
         return np.array([[static_reference(b, v, static, p) for p in pts]
                          for b, v in zip(bridges, vehicles)])
-    ref_b, axles = bridges[0], _axles(vehicles[0])
+    ref_b, axles = bridges[0], axle_layout(vehicles[0])
     B = len(bridges)
     out = np.empty((B, len(pts)))
     per_member = (loads[:, :, None] / K[:, None, :]).reshape(B, -1)
@@ -1048,30 +792,30 @@ def crossing_response(bridge, vehicle, profile=None, speed=None, *, bridge_start
     >>> round(resp.daf(), 3)
     1.071
     """
-    _check_models(bridge, vehicle)
+    check_models(bridge, vehicle)
     speed = check.positive("speed", speed)
     bridge_start = check.real("bridge_start", bridge_start)
     check.choice("method", method, ("fast", "reference"))
-    profile = _as_profile(profile)
-    x_end = _x_end(bridge, vehicle, speed, bridge_start, duration, until, profile)
-    _check_coverage(profile, _axles(vehicle), x_end)
+    profile = as_profile(profile)
+    x_end = travel_end(bridge, vehicle, speed, bridge_start, duration, until, profile)
+    check_coverage(profile, axle_layout(vehicle), x_end)
     dt = _resolve_dt(bridge, vehicle, speed, dt)
-    x, xs, axles, phi, dphi, pts = _geometry(bridge, vehicle, profile, bridge_start, x_end,
-                                               speed * dt, output_points)
-    y0 = _initial_state(bridge, vehicle, profile, speed, bridge_start, initial_state,
-                        _check_start(start))
-    labels = _labels(bridge, vehicle, pts)
-    r_nodes, g_nodes = _profile_tables(profile, np.concatenate([xs[0], xs[2][-1:]]), axles)
+    x, xs, axles, phi, dphi, pts = geometry(bridge, vehicle, profile, bridge_start, x_end,
+                                              speed * dt, output_points)
+    y0 = start_vector(bridge, vehicle, profile, speed, bridge_start, initial_state,
+                      check_start(start))
+    labels = signal_labels(bridge, vehicle, pts)
+    r_nodes, g_nodes = profile_tables(profile, np.concatenate([xs[0], xs[2][-1:]]), axles)
     inputs = np.concatenate([r_nodes, speed * g_nodes], axis=1).T
     phi_out = bridge.output_shapes(pts)
     lm = vehicle.linear_model()
     block, accel = _engine.vehicle_block(lm)
-    r, g = _profile_tables(profile, xs, axles)
+    r, g = profile_tables(profile, xs, axles)
     if method == "reference":
         resp = _reference(bridge, vehicle, profile, speed, bridge_start, x, y0, pts,
                           labels, inputs, solve_ivp_kwargs, show_progress)
-        resp._set_left_limits(*_left_limits(lm, block, accel, speed, resp.x.T, phi[2], dphi[2],
-                                            r[2], g[2]))
+        resp._set_left_limits(*left_limits(lm, block, accel, speed, resp.x.T, phi[2], dphi[2],
+                                           r[2], g[2]))
         return resp
     problem = _engine.EngineProblem(
         h=np.diff(x), phi=phi, dphi=dphi, r=r[:, :, None], g=g[:, :, None], phi_out=phi_out,
@@ -1087,40 +831,8 @@ def crossing_response(bridge, vehicle, profile=None, speed=None, *, bridge_start
                             bridge=bridge, vehicle=vehicle, speed=speed,
                             bridge_start=bridge_start, output_points=pts, method="fast",
                             check_lift_off=False)
-    resp._set_left_limits(*_left_limits(lm, block, accel, speed, y, phi[2], dphi[2], r[2], g[2]))
+    resp._set_left_limits(*left_limits(lm, block, accel, speed, y, phi[2], dphi[2], r[2], g[2]))
     return resp
-
-
-def _left_limits(lm, block, accel, speed, y, phi_end, dphi_end, r_end, g_end):
-    """Contact force and acceleration at each node approached from the left.
-
-    The profile slope (and ``phi'`` at span entry and exit) jumps at the nodes,
-    so the damper force jumps by ``c v`` times the slope change; the recorded
-    outputs are the right limits. These are the values at the end of the step
-    before each node (row 0, which has no step before it, repeats the right limit).
-    """
-    n = phi_end.shape[-1]
-    q, qd, xv = y[1:, :n], y[1:, n:2 * n], y[1:, 2 * n:]
-    zc = r_end + np.einsum("san,sn->sa", phi_end, q)
-    zcd = speed * (g_end + np.einsum("san,sn->sa", dphi_end, q)) + np.einsum(
-        "san,sn->sa", phi_end, qd)
-    u = np.concatenate([xv, zc, zcd], axis=1)
-    na = lm.static_load.size
-    f = u @ block[-na:].T
-    return lm.static_load - f, u @ accel.T
-
-
-def _labels(bridge, vehicle, pts):
-    na = vehicle.n_axles
-    n_acc = vehicle.linear_model().Ca.shape[0]
-    n = bridge.n_modes
-    return {
-        "outputs": (_indexed("deflection", len(pts)) + _indexed("contact_force", na)
-                    + _indexed("vehicle_acceleration", n_acc)),
-        "states": ([f"eta[{j}]" for j in range(n)] + [f"eta_dot[{j}]" for j in range(n)]
-                   + list(vehicle.linear_model().state_names)),
-        "inputs": _indexed("r", na) + _indexed("r_dot", na),
-    }
 
 
 def _reference(bridge, vehicle, profile, speed, bridge_start, x, y0, pts, labels, inputs,
@@ -1131,7 +843,7 @@ def _reference(bridge, vehicle, profile, speed, bridge_start, x, y0, pts, labels
 
     sys = interconnect(bridge, vehicle, speed, bridge_start=bridge_start, output_points=pts)
     t_nodes = x / speed
-    axles = _axles(vehicle)
+    axles = axle_layout(vehicle)
     # The profile rate is piecewise constant: give the interpolating input
     # function a second point just before each node so the jump is (almost)
     # instantaneous instead of a ramp over a whole step.
@@ -1140,7 +852,7 @@ def _reference(bridge, vehicle, profile, speed, bridge_start, x, y0, pts, labels
     x_in = t_in * speed
     # Evaluate one-sided: points just before a node take the previous interval.
     x_eval = np.where(np.isin(t_in, t_nodes), x_in + 1e-10 * np.min(np.diff(x)), x_in)
-    r, g = _profile_tables(profile, x_eval, axles)
+    r, g = profile_tables(profile, x_eval, axles)
     u = np.concatenate([r, speed * g], axis=1).T
     options = {"rtol": 1e-10, "atol": 1e-14, "max_step": float(np.max(np.diff(t_nodes)))}
     options.update(solve_ivp_kwargs or {})
@@ -1262,16 +974,16 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     bridge_list = bridges if isinstance(bridges, (list, tuple)) else [bridges] * B
     vehicle_list = vehicles if isinstance(vehicles, (list, tuple)) else [vehicles] * B
     profile_list = (profiles if isinstance(profiles, (list, tuple)) else [profiles] * B)
-    profile_list = [_as_profile(p) for p in profile_list]
+    profile_list = [as_profile(p) for p in profile_list]
     for b, v in zip(bridge_list, vehicle_list):
-        _check_models(b, v)
+        check_models(b, v)
     ref_b, ref_v = bridge_list[0], vehicle_list[0]
     lms = [v.linear_model() for v in vehicle_list]
-    _check_shared_geometry(bridge_list, vehicle_list, [lm.A.shape[0] for lm in lms])
+    check_shared_geometry(bridge_list, vehicle_list, [lm.A.shape[0] for lm in lms])
     bridge_start = check.real("bridge_start", bridge_start)
     if isinstance(until, str) and until != "exit":
         raise ValueError("batch_crossings: until must be 'exit' or a station (m)")
-    x_end = _x_end(ref_b, ref_v, 1.0, bridge_start, None, until, None)
+    x_end = travel_end(ref_b, ref_v, 1.0, bridge_start, None, until, None)
     blocks = [_engine.vehicle_block(lm) for lm in lms]
     M = np.stack([b.modal_mass for b in bridge_list])
     C = np.stack([b.modal_damping for b in bridge_list])
@@ -1279,7 +991,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     V = np.stack([blk[0] for blk in blocks])
     # The shared position step serves the member that needs the finest one: its
     # default step, or the user's dt, checked against the highest frequency of all.
-    freqs = _highest_frequencies(ref_b, _axles(ref_v), M, C, K, V, speeds)
+    freqs = _highest_frequencies(ref_b, axle_layout(ref_v), M, C, K, V, speeds)
     if dt is None:
         h_max = float(np.min(speeds * _dt_from_frequency(freqs, None)))
     else:
@@ -1287,14 +999,14 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     shared_profile = all(p is profile_list[0] for p in profile_list)
     distinct = list({id(p): p for p in profile_list}.values())
     for p in distinct:
-        _check_coverage(p, _axles(ref_v), x_end)
-    x, xs, axles, phi, dphi, pts = _geometry(ref_b, ref_v, distinct, bridge_start, x_end,
-                                               h_max, output_points, members=B, full=False)
+        check_coverage(p, axle_layout(ref_v), x_end)
+    x, xs, axles, phi, dphi, pts = geometry(ref_b, ref_v, distinct, bridge_start, x_end,
+                                              h_max, output_points, members=B, full=False)
     check.choice("sense", sense, DAF_SENSES)
     _check_point(point, pts.size)
     # the start is shared geometry: the shapes once, the road once per distinct profile
-    contact = _StartContact.of(ref_b, ref_v, bridge_start)
-    r0, g0 = _member_tables(distinct, np.array([0.0]), contact.axles)  # (1, members, na)
+    contact = StartContact.of(ref_b, ref_v, bridge_start)
+    r0, g0 = member_tables(distinct, np.array([0.0]), contact.axles)  # (1, members, na)
     road0 = {id(p): (r0[:, i], g0[:, i]) for i, p in enumerate(distinct)}
     if initial_states is None:
         rows = [None] * B
@@ -1302,7 +1014,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
         rows = check.finite_array("initial_states", initial_states, ndim=2)
         if rows.shape[0] != B:
             raise ValueError(f"initial_states needs {B} rows, got {rows.shape[0]}")
-    how = _check_start(start, batch=True)
+    how = check_start(start, batch=True)
     if isinstance(how, str) or how.ndim == 1:
         how = [how] * B
     elif how.shape[0] != B:
@@ -1321,7 +1033,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
     # 48 bytes per node and axle, 240 KB a member at 5,000 nodes): they run in groups
     # whose tables stay within TABLE_BYTES, so memory does not grow with the batch.
     if shared_profile:
-        shared = _profile_tables(profile_list[0], xs, axles)
+        shared = profile_tables(profile_list[0], xs, axles)
         step = B
     else:
         step = max(1, int(TABLE_BYTES // (48 * xs.shape[1] * axles[0].size)))
@@ -1337,7 +1049,7 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
         if shared_profile:
             r, g = shared[0][:, :, None], shared[1][:, :, None]
         else:
-            r, g = _member_tables(profile_list[sl], xs, axles)
+            r, g = member_tables(profile_list[sl], xs, axles)
         problem = _engine.EngineProblem(
             h=np.diff(x), phi=phi, dphi=dphi, r=r, g=g, phi_out=ref_b.output_shapes(pts),
             M=M[sl], C=C[sl], K=K[sl], speed=speeds[sl], vehicle=V[sl], accel=accel[sl],
@@ -1369,34 +1081,6 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
         warnings.warn(f"wheel lift-off in {int(result['lift_off'].sum())} of {B} crossings "
                       "(see the 'lift_off' entry)", LiftOffWarning, stacklevel=2)
     return result
-
-
-def _check_shared_geometry(bridges, vehicles, n_states):
-    ref_b, ref_v = bridges[0], vehicles[0]
-    probe = np.linspace(0, ref_b.length, 7)
-    ref_shape = ref_b.mode_shapes(probe)
-    # Sine and lumped shapes follow from the length and mode count alone.
-    by_length = isinstance(ref_b, (SimplySupportedBeam, LumpedBridge))
-    for i, b in enumerate(bridges[1:], 1):
-        if b is ref_b:
-            continue
-        if (type(b) is not type(ref_b) or b.n_modes != ref_b.n_modes
-                or abs(b.length - ref_b.length) > 1e-9 * ref_b.length
-                or (not by_length and not np.allclose(b.mode_shapes(probe), ref_shape))):
-            raise ValueError(f"bridges[{i}] differs in type, length or mode shapes from "
-                             "bridges[0]; a batch shares its geometry (run separate batches)")
-    # one vectorised comparison of the axle layouts (this runs for every member)
-    ref_type, ref_n, ref_na = type(ref_v), n_states[0], ref_v.n_axles
-    same = [type(v) is ref_type and n == ref_n and v.n_axles == ref_na
-            for v, n in zip(vehicles, n_states, strict=True)]
-    if all(same):
-        offsets = np.array([v.axle_offsets for v in vehicles], dtype=float)
-        ratios = np.array([v.axle_speed_ratios for v in vehicles], dtype=float)
-        same = (np.all(offsets == offsets[0], axis=1) & np.all(ratios == ratios[0], axis=1))
-    if not np.all(same):
-        i = int(np.argmin(same))
-        raise ValueError(f"vehicles[{i}] differs in type or axle layout from vehicles[0]; "
-                         "a batch shares its geometry (run separate batches)")
 
 
 # --------------------------------------------------------------------------- the notes' scheme
@@ -1455,18 +1139,18 @@ def notes_euler_response(bridge, vehicle, profile, speed, *, bridge_start=0.0, x
 
     from .vehicles import SprungMass
 
-    _check_models(bridge, vehicle)
+    check_models(bridge, vehicle)
     if not isinstance(vehicle, SprungMass):
         raise TypeError("notes_euler_response reproduces the notes' 1-DOF vehicle: give a "
                         f"SprungMass, got {type(vehicle).__name__}")
-    profile = _as_profile(profile)
+    profile = as_profile(profile)
     speed = check.positive("speed", speed)
     substeps = check.positive_int("substeps", substeps)
     x_end = bridge_start + bridge.length if x_end is None else check.real("x_end", x_end)
     dt = profile.dx / speed / substeps
     x = profile.start + speed * dt * np.arange(int(np.floor((x_end - profile.start)
                                                             / (speed * dt))) + 1)
-    _check_coverage(profile, (np.zeros(1), np.ones(1)), float(x[-1]))
+    check_coverage(profile, (np.zeros(1), np.ones(1)), float(x[-1]))
     M, C, K = bridge.modal_mass, bridge.modal_damping, bridge.modal_stiffness
     m, k, c = vehicle.mass, vehicle.stiffness, vehicle.damping
     W = vehicle.weight
@@ -1474,12 +1158,12 @@ def notes_euler_response(bridge, vehicle, profile, speed, *, bridge_start=0.0, x
     r = profile.elevation_at(x)
     rd = speed * profile.slope_at(np.minimum(x, profile.end - 1e-9 * profile.dx))
     phi_mid = bridge.mode_shapes(bridge.length / 2)
-    contact = _StartContact.of(bridge, vehicle, bridge_start, x0=float(x[0]))
+    contact = StartContact.of(bridge, vehicle, bridge_start, x0=float(x[0]))
     if not convective:
         contact = replace(contact, dphi=np.zeros_like(contact.dphi))
     n = M.size
     y0 = contact.state(vehicle, 2, r[:1], rd[:1] / speed, speed, initial_state,
-                       _check_start(start), K, np.array([W]))
+                       check_start(start), K, np.array([W]))
     q, qd, (z, zd) = y0[:n], y0[n:2 * n], y0[2 * n:]
     w, force, acc = (np.empty(x.size) for _ in range(3))
     for i in range(x.size):  # deliberately the notes' explicit loop
