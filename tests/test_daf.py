@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import vbictl as vb
-from vbictl.simulate import DAF_WINDOWS
+from vbictl.metrics import DAF_WINDOWS
 
 
 @pytest.fixture(scope="module")
@@ -105,7 +105,7 @@ def test_the_cli_offers_the_same_windows_and_senses():
     assess = parser._subparsers._group_actions[0].choices["assess"]
     options = {a.dest: a for a in assess._actions}
     assert tuple(options["window"].choices) == ("full", *DAF_WINDOWS)
-    assert tuple(options["sense"].choices) == vb.simulate.DAF_SENSES
+    assert tuple(options["sense"].choices) == vb.metrics.DAF_SENSES
 
 
 def test_grinding_bounds_the_sense_asked_for():

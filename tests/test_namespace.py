@@ -56,10 +56,10 @@ def test_profiles_and_frequency_export_all_their_names():
 def test_command_line_choices_agree_with_the_library():
     from vbictl.assessment import builtin_vehicles
     from vbictl.cli import _common
+    from vbictl.metrics import DAF_SENSES, DAF_WINDOWS
     from vbictl.profiles.grinding import GRIND_METHODS
     from vbictl.profiles.roughness import IRI_INIT_OPTIONS
     from vbictl.profiles.straightedge import KINDS
-    from vbictl.simulate import DAF_SENSES, DAF_WINDOWS
 
     assert _common.STRAIGHTEDGE_KINDS == KINDS
     assert _common.GRIND_METHODS == GRIND_METHODS

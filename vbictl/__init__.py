@@ -87,7 +87,7 @@ _PUBLIC = {
 # Submodules reachable as attributes (``vb.units.ft``, ``vb.plotting.crossing_plot``).
 _SUBMODULES = ("units", "examples", "datasets", "profiles", "frequency", "events",
                "calibration", "remedies", "studies", "plotting", "bridges", "vehicles",
-               "simulate", "coupling", "assessment", "modal")
+               "simulate", "coupling", "assessment", "modal", "metrics")
 _WHERE = {name: module for module, names in _PUBLIC.items() for name in names}
 
 __all__ = ["units", "examples", "datasets", "events", "calibration", "remedies", "studies"]

@@ -36,7 +36,8 @@ from ._crossing import (
     start_vector,
     travel_end,
 )
-from .simulate import _resolve_dt, _window_mask
+from .metrics import _window_mask
+from .simulate import _resolve_dt
 
 __all__ = ["CrossingOperator"]
 

@@ -57,6 +57,7 @@ from . import _validation as check
 from ._crossing import check_start
 from ._validation import ParameterError, literal
 from .bridges import Bridge
+from .metrics import AASHTO_IM, DAF_SENSES, static_reference
 from .profiles import (
     Profile,
     bandstop,
@@ -68,8 +69,8 @@ from .profiles import (
     profile_psd,
 )
 from .profiles.grinding import DEFAULT_MACHINE, GrindingInfeasible, GrindingMachine
-from .remedies import AASHTO_IM, grind_for_bridge, named_vehicles
-from .simulate import DAF_SENSES, LiftOffWarning, batch_crossings, static_reference
+from .remedies import grind_for_bridge, named_vehicles
+from .simulate import LiftOffWarning, batch_crossings
 from .units import ft, inch, mile, mph, parse_quantity, slinch
 from .units import g as _g
 from .vehicles import GoldenCar, SprungMass, Vehicle
@@ -990,7 +991,7 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
         DAF reference of the headline ``daf``/``im`` (both are reported).
     window : None, str or (s_start, s_end)
         Part of the crossing the DAF peak is taken over (default all of it; named
-        windows: :data:`~vbictl.simulate.DAF_WINDOWS`).
+        windows: :data:`~vbictl.metrics.DAF_WINDOWS`).
     sense : {"down", "up", "abs"}
         Which peak the DAF is (see :meth:`~vbictl.CrossingResponse.daf`); default the
         downward one.

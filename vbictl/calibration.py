@@ -25,14 +25,8 @@ import scipy.optimize
 
 from . import _validation as check
 from .bridges import Bridge, ContinuousBeam, LumpedBridge, SimplySupportedBeam
-from .simulate import (
-    CrossingResponse,
-    _LiftOffLog,
-    _window_mask,
-    crossing_response,
-    default_time_step,
-    static_reference,
-)
+from .metrics import _window_mask, static_reference
+from .simulate import CrossingResponse, _LiftOffLog, crossing_response, default_time_step
 
 __all__ = ["CASE_KEYS", "PARAMETERS", "CalibrationResult", "CalibrationWarning", "calibrate",
            "scale_bridge"]

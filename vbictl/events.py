@@ -29,14 +29,8 @@ import scipy.linalg
 from . import _validation as check
 from ._crossing import check_models
 from .bridges import Bridge
-from .simulate import (
-    CrossingResponse,
-    _LiftOffLog,
-    _sensed_peak,
-    _window_mask,
-    crossing_response,
-    default_time_step,
-)
+from .metrics import _sensed_peak, _window_mask
+from .simulate import CrossingResponse, _LiftOffLog, crossing_response, default_time_step
 from .vehicles import Vehicle, VehicleGroup, _vehicle_list
 
 __all__ = [

@@ -44,6 +44,7 @@ from scipy import sparse
 from . import _validation as check
 from ._linear_crossing import CrossingOperator
 from .bridges import Bridge
+from .metrics import AASHTO_DAF, AASHTO_IM, DAF_SENSES, static_reference
 from .profiles import Profile, iri
 from .profiles.grinding import (
     DEFAULT_MACHINE,
@@ -55,17 +56,12 @@ from .profiles.grinding import (
     never_rougher_constraints,
     straightedge_constraints,
 )
-from .simulate import DAF_SENSES, LiftOffWarning, crossing_response, static_reference
+from .simulate import LiftOffWarning, crossing_response
 from .units import mph
 from .vehicles import Vehicle
 
 __all__ = ["AASHTO_DAF", "AASHTO_IM", "BridgeGrindResult", "grind_for_bridge", "named_vehicles"]
 
-#: AASHTO LRFD dynamic load allowance for all components but deck joints and fatigue
-#: (Table 3.6.2.1-1): 33 %.
-AASHTO_IM = 0.33
-#: ``1 + AASHTO_IM``: the default DAF target of the remedies.
-AASHTO_DAF = 1.0 + AASHTO_IM
 # Rows are written a hair inside the limits so that the solution passes its checks with
 # round-off; a solution is accepted when no node exceeds a limit by more than _SLACK of it.
 _MARGIN = 1e-6

@@ -48,10 +48,10 @@ import xarray as xr
 from . import _validation as check
 from ._backend import resolve_backend
 from .bridges import SimplySupportedBeam
+from .metrics import AASHTO_IM, DAF_SENSES
 from .profiles import Profile
 from .profiles.spectral import _profile_psds
-from .remedies import AASHTO_IM
-from .simulate import DAF_SENSES, START_CONVENTIONS, batch_crossings
+from .simulate import START_CONVENTIONS, batch_crossings
 from .units import ft, inch, slinch
 from .vehicles import SprungMass
 

@@ -17,9 +17,9 @@ GRIND_METHODS = ("optimal", "iterative", "unconstrained")
 IRI_INIT_OPTIONS = ("e1926", "getpi", "0.5s")
 #: The names of :func:`vbictl.assessment.builtin_vehicles`
 BUILTIN_VEHICLES = ("test-truck", "golden-car", "truck-2.8hz", "truck-10.5hz", "benchmark-truck")
-#: The keys of :data:`vbictl.simulate.DAF_WINDOWS`
+#: The keys of :data:`vbictl.metrics.DAF_WINDOWS`
 DAF_WINDOWS = ("span", "notes-0.55L", "notes-0.9L", "notes-0.5L", "notes")
-#: :data:`vbictl.simulate.DAF_SENSES`
+#: :data:`vbictl.metrics.DAF_SENSES`
 DAF_SENSES = ("down", "up", "abs")
 
 #: The one rule for numbers on the command line, in ``vbictl --help`` and each
