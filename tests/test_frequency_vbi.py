@@ -123,7 +123,7 @@ def test_daf_vs_speed_peaks_at_bridge_frequency_times_wavelength():
     x = np.arange(0.0, 100.0, 0.05)
     road = vb.Profile(0.005 * np.sin(2 * np.pi * x / lam), dx=0.05)
     speeds = np.arange(8.0, 16.01, 0.25)
-    res = fr.daf_vs_speed(bridge, car, road, speeds, bridge_start=30.0)
+    res = vb.daf_vs_speed(bridge, car, road, speeds, bridge_start=30.0)
     np.testing.assert_allclose(res.dominant_wavelengths, [lam], rtol=1e-4)
     np.testing.assert_allclose(res.resonance_speeds, [[4.0 * lam]], rtol=1e-4)
     # Measured: peak DAF 1.39 at 11.75 m/s (12.0 m/s within 0.001), 1.07 at the ends.
@@ -139,12 +139,12 @@ def test_daf_vs_speed_peaks_at_bridge_frequency_times_wavelength():
 
 def test_daf_vs_speed_given_wavelengths_and_bad_input():
     bridge = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
-    res = fr.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [10.0, 20.0], wavelengths=[2.5, 5.0])
+    res = vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [10.0, 20.0], wavelengths=[2.5, 5.0])
     np.testing.assert_allclose(res.resonance_speeds, [[10.0, 20.0]])
     with pytest.raises(ValueError, match="speeds must be > 0"):
-        fr.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [0.0, 20.0])
+        vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [0.0, 20.0])
     with pytest.raises(ValueError, match="static must be one of"):
-        fr.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [20.0], static="crawl")
+        vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [20.0], static="crawl")
 
 
 def test_vbi_figures():
@@ -153,7 +153,7 @@ def test_vbi_figures():
     from vbictl.plotting import frequencies_along_span_plot
 
     bridge = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
-    res = fr.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [10.0, 15.0, 20.0],
+    res = vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [10.0, 15.0, 20.0],
                           wavelengths=[3.0, 10.0])
     cplt = res.plot(speed_unit="km/h")
     np.testing.assert_allclose(cplt.lines[0, 0][0].get_xdata(), res.speeds / vb.units.kmh)

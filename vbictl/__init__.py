@@ -71,8 +71,8 @@ _PUBLIC = {
         "straightedge_deviation", "DEFAULT_MACHINE", "GRIND_METHODS", "GrindingInfeasible",
         "GrindingMachine", "GrindResult", "grind", "least_material_depth"),
     "vbictl.frequency": (
-        "DafSpeedMap", "ResponsePSD", "SpatialFrequencyResponse", "bridge_receptance",
-        "critical_speed", "critical_wavelength", "daf_vs_speed", "dominant_wavelengths",
+        "ResponsePSD", "SpatialFrequencyResponse", "bridge_receptance",
+        "critical_speed", "critical_wavelength",
         "forcing_frequency", "forcing_table", "frequencies_along_span", "frozen_system",
         "iri_gain", "response_psd", "rms_contact_force", "spatial_frequency_response",
         "stopband_table", "vehicle_force_response"),
@@ -82,7 +82,8 @@ _PUBLIC = {
                            "scale_bridge"),
     "vbictl.remedies": ("grind_for_bridge", "BridgeGrindResult"),
     "vbictl.assessment": ("assess", "Assessment"),
-    "vbictl.studies": ("Scenario", "sweep", "monte_carlo", "summarize"),
+    "vbictl.studies": ("Scenario", "sweep", "monte_carlo", "summarize", "daf_vs_speed",
+                       "DafSpeedMap", "dominant_wavelengths"),
 }
 # Submodules reachable as attributes (``vb.units.ft``, ``vb.plotting.crossing_plot``).
 _SUBMODULES = ("units", "examples", "datasets", "profiles", "frequency", "events",

@@ -96,6 +96,17 @@ def finite_array(name: str, value, *, ndim: int | None = None, min_size: int = 0
     return arr
 
 
+def positive_array(name: str, value) -> np.ndarray:
+    """``value`` as a float array of finite numbers, every one > 0."""
+    if np.asarray(value).dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be an array of real numbers, got {value!r}")
+    arr = finite_array(name, value)
+    if np.any(arr <= 0):
+        bad = arr[arr <= 0].ravel()[0]
+        raise ValueError(f"{name} must be > 0 everywhere, got {bad!r}")
+    return arr
+
+
 def choice(name: str, value, options) -> str:
     """One of a fixed set of strings (an array is refused: ``"beam" in`` it is elementwise)."""
     if not isinstance(value, str) and all(isinstance(o, str) for o in options):

@@ -14,7 +14,9 @@ terms: responses against spatial frequency are :class:`control.FrequencyResponse
 evaluated at ``omega = 2 pi v n``; a profile displacement PSD ``Gd(n)`` (m^3) becomes a
 temporal PSD ``G(f) = Gd(f / v) / v`` (m^2/Hz) and propagates as ``|H|^2 G``.
 
-This module computes only; figures are in :mod:`vbictl.plotting`.
+Pure LTI analysis, in the analysis layer below simulation: nothing here runs a crossing
+(a DAF-speed map does, so :func:`vbictl.daf_vs_speed` is a study, in
+:mod:`vbictl.studies`). This module computes only; figures are in :mod:`vbictl.plotting`.
 
 Public functions
 ----------------
@@ -27,8 +29,7 @@ Spatial-frequency responses
 PSD propagation
     :func:`response_psd` -> :class:`ResponsePSD`; :func:`rms_contact_force`.
 Coupled system
-    :func:`frozen_system`, :func:`frequencies_along_span`;
-    :func:`daf_vs_speed` -> :class:`DafSpeedMap`, :func:`dominant_wavelengths`.
+    :func:`frozen_system`, :func:`frequencies_along_span`.
 """
 
 from __future__ import annotations
@@ -42,17 +43,18 @@ import pandas as pd
 
 from . import _validation as check
 from ._lti import indexed
+from .coupling import interconnect
+from .profiles import ISO8608_BAND
+from .profiles.iso8608 import iso8608_gd0, iso8608_psd
 from .units import kmh, parse_quantity
+from .vehicles import GoldenCar
 
 __all__ = [
-    "DafSpeedMap",
     "ResponsePSD",
     "SpatialFrequencyResponse",
     "bridge_receptance",
     "critical_speed",
     "critical_wavelength",
-    "daf_vs_speed",
-    "dominant_wavelengths",
     "forcing_frequency",
     "forcing_table",
     "frequencies_along_span",
@@ -65,12 +67,6 @@ __all__ = [
     "vehicle_force_response",
 ]
 
-# Spatial-frequency band of ISO 8608's class spectra (cycles/m): 0.011 to 2.83, i.e.
-# wavelengths from about 91 m down to 0.35 m (ISO 8608:2016); the default integration band
-# of response_psd, the same as vbictl.profiles.iso8608.ISO8608_BAND (kept here so that this
-# module does not need the profiles package at import).
-_ISO8608_BAND = (0.011, 2.83)
-
 #: Default spatial-frequency grid of the response functions: wavelengths 100 m to 0.1 m,
 #: which covers the ISO 8608 band and the IRI's sensitive range (about 1.3 m to 30 m).
 _DEFAULT_N = (0.01, 10.0)
@@ -79,16 +75,6 @@ _DEFAULT_N = (0.01, 10.0)
 # ---------------------------------------------------------------------------------------
 # 1. Kinematics: f = v / lambda
 # ---------------------------------------------------------------------------------------
-def _positive_array(name: str, value) -> np.ndarray:
-    if np.asarray(value).dtype.kind not in "iuf":
-        raise TypeError(f"{name} must be an array of real numbers, got {value!r}")
-    arr = check.finite_array(name, value)
-    if np.any(arr <= 0):
-        bad = arr[arr <= 0].ravel()[0]
-        raise ValueError(f"{name} must be > 0 everywhere, got {bad!r}")
-    return arr
-
-
 def _result(value: np.ndarray):
     # Scalars in, a Python float out; arrays keep their broadcast shape.
     return float(value) if np.ndim(value) == 0 else value
@@ -121,8 +107,8 @@ def forcing_frequency(speed, wavelength):
     >>> round(forcing_frequency(1080 * inch, 20 * ft), 6)
     4.5
     """
-    v = _positive_array("speed", speed)
-    lam = _positive_array("wavelength", wavelength)
+    v = check.positive_array("speed", speed)
+    lam = check.positive_array("wavelength", wavelength)
     return _result(v / lam)
 
 
@@ -150,8 +136,8 @@ def critical_wavelength(frequency, speed):
     >>> round(lam, 2), round(lam / ft, 1)
     (7.45, 24.4)
     """
-    f = _positive_array("frequency", frequency)
-    v = _positive_array("speed", speed)
+    f = check.positive_array("frequency", frequency)
+    v = check.positive_array("speed", speed)
     return _result(v / f)
 
 
@@ -176,8 +162,8 @@ def critical_speed(frequency, wavelength):
     >>> round(critical_speed(4.5, 20 * ft) / inch, 6)     # in/s
     1080.0
     """
-    f = _positive_array("frequency", frequency)
-    lam = _positive_array("wavelength", wavelength)
+    f = check.positive_array("frequency", frequency)
+    lam = check.positive_array("wavelength", wavelength)
     return _result(f * lam)
 
 
@@ -244,8 +230,8 @@ def forcing_table(wavelengths, speeds, *, wavelength_unit: str = "m",
     10.0                            6.0                  9.0
     5.0                            12.0                 18.0
     """
-    lam = _positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
-    v = _positive_array("speeds", np.atleast_1d(speeds)).ravel()
+    lam = check.positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
+    v = check.positive_array("speeds", np.atleast_1d(speeds)).ravel()
     lam_u = _unit_factor("wavelength_unit", wavelength_unit)
     index = pd.Index([_display(x / lam_u) for x in lam], name=f"wavelength ({wavelength_unit})")
     data = {f"f (Hz) at {_speed_label(s, speed_unit)}": s / lam for s in v}
@@ -306,8 +292,8 @@ def stopband_table(wavelengths, speeds, rel_width: float = 0.2, *, wavelength_un
     >>> t.loc[20.0, ["f_low (Hz) at 720 in/s", "f_high (Hz) at 720 in/s"]].tolist()
     [2.4, 3.6]
     """
-    lam = _positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
-    v = _positive_array("speeds", np.atleast_1d(speeds)).ravel()
+    lam = check.positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
+    v = check.positive_array("speeds", np.atleast_1d(speeds)).ravel()
     w = check.in_range("rel_width", rel_width, 0.0, 1.0)
     if w == 0:
         raise ValueError("rel_width must be in (0, 1), got 0.0")
@@ -470,9 +456,9 @@ def _spatial_grid(spatial_frequencies, wavelengths, default=_DEFAULT_N, num=500)
     if spatial_frequencies is not None and wavelengths is not None:
         raise ValueError("give spatial_frequencies or wavelengths, not both")
     if wavelengths is not None:
-        n = 1.0 / _positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
+        n = 1.0 / check.positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
     elif spatial_frequencies is not None:
-        n = _positive_array("spatial_frequencies",
+        n = check.positive_array("spatial_frequencies",
                             np.atleast_1d(spatial_frequencies)).ravel()
     else:
         n = np.geomspace(default[0], default[1], num)
@@ -587,7 +573,6 @@ def spatial_frequency_response(sys, spatial_frequencies=None, *, speed: float,
 
 
 def _golden_car_deflection() -> ct.StateSpace:
-    from .vehicles import GoldenCar
 
     car = GoldenCar(name="golden_car")
     # Suspension deflection zu - zs (in the rate form's states zu_rel - zs_rel: the road
@@ -638,7 +623,7 @@ def iri_gain(wavelength, *, moving_average: float = 0.0):
     >>> round(iri_gain(1000.0), 3)       # very long waves: the car follows the road
     0.0
     """
-    lam = _positive_array("wavelength", wavelength)
+    lam = check.positive_array("wavelength", wavelength)
     b = check.nonnegative("moving_average", moving_average)
     sys = _golden_car_deflection()
     flat = np.atleast_1d(lam).ravel()
@@ -745,7 +730,7 @@ def bridge_receptance(bridge, position: float | None = None, omega=None, *,
                 states=bridge.state_labels, name="receptance")
     if omega is None:
         return ct.frequency_response(sys)
-    w = _positive_array("omega", np.atleast_1d(omega)).ravel()
+    w = check.positive_array("omega", np.atleast_1d(omega)).ravel()
     return ct.frequency_response(sys, np.sort(w))
 
 
@@ -815,7 +800,6 @@ class ResponsePSD:
 def _profile_psd_function(profile_psd, waviness: float) -> tuple[Callable, tuple | None]:
     """``Gd(n)`` as a function and the band where it is defined (None: everywhere)."""
     if isinstance(profile_psd, str):
-        from .profiles.iso8608 import iso8608_gd0, iso8608_psd
 
         gd0 = iso8608_gd0(profile_psd, which="mean")
         return (lambda n: iso8608_psd(n, gd0, waviness=waviness)), None
@@ -905,7 +889,7 @@ def response_psd(sys, profile_psd, speed: float, *, inputs=None, outputs=None,
     num = check.positive_int("num", num)
     gd, band = _profile_psd_function(profile_psd, waviness)
     if spatial_frequencies is None:
-        lo, hi = band if band is not None else _ISO8608_BAND
+        lo, hi = band if band is not None else ISO8608_BAND
         n = np.geomspace(lo, hi, num)
     elif np.ndim(spatial_frequencies) == 1 and len(spatial_frequencies) == 2:
         lo, hi = (check.positive("spatial_frequencies[0]", spatial_frequencies[0]),
@@ -980,7 +964,6 @@ def rms_contact_force(vehicle, road_class, speed: float, *, waviness: float = 2.
 # 5. The coupled system with the vehicle held at one position
 # ---------------------------------------------------------------------------------------
 def _linearized_at(bridge, vehicle, position, speed, bridge_start, name):
-    from .coupling import interconnect
 
     sys = interconnect(bridge, vehicle, speed, bridge_start=bridge_start)
     # interconnect puts the front axle at station v t, span coordinate v t - bridge_start.
@@ -1124,218 +1107,3 @@ def frequencies_along_span(bridge, vehicle, positions=None, *, speed: float | No
         data[f"frequency[{k}] (Hz)"] = [f[k] if k < len(f) else np.nan for f, _ in rows]
         data[f"damping_ratio[{k}]"] = [z[k] if k < len(z) else np.nan for _, z in rows]
     return pd.DataFrame(data, index=pd.Index(pos, name="position (m)"))
-
-
-# ---------------------------------------------------------------------------------------
-# 6. Speed maps
-# ---------------------------------------------------------------------------------------
-class DafSpeedMap:
-    """DAF of a bridge crossing against vehicle speed, with the profile's resonance speeds.
-
-    Attributes
-    ----------
-    speeds : numpy.ndarray
-        (m/s), as given.
-    daf : numpy.ndarray
-        DAF at each speed (with :attr:`static` and :attr:`window`).
-    static : str
-        ``"model"`` or ``"beam"`` (see :meth:`vbictl.CrossingResponse.daf`).
-    window : None, str or tuple
-        The DAF window.
-    bridge_frequencies : numpy.ndarray
-        Uncoupled bridge frequencies ``f_j`` (Hz).
-    dominant_wavelengths : numpy.ndarray
-        Wavelengths ``lambda_k`` (m) of the profile's dominant features.
-    resonance_speeds : numpy.ndarray
-        ``v = f_j lambda_k`` (m/s), shape ``(n_modes, n_wavelengths)``.
-    batch : dict
-        All summary metrics of the crossings (:class:`vbictl.BatchResult`).
-
-    Examples
-    --------
-    >>> import vbictl as vb
-    >>> b = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
-    >>> res = daf_vs_speed(b, vb.MovingForce(1e5), None, [10.0, 30.0], wavelengths=[5.0])
-    >>> res.resonance_speeds.tolist(), res.to_pandas().round(3).tolist()
-    ([[20.0]], [1.05, 1.174])
-    """
-
-    def __init__(self, speeds, daf, static, window, bridge_frequencies, dominant_wavelengths,
-                 batch):
-        self.speeds = speeds
-        self.daf = daf
-        self.static = static
-        self.window = window
-        self.bridge_frequencies = bridge_frequencies
-        self.dominant_wavelengths = dominant_wavelengths
-        self.resonance_speeds = np.outer(bridge_frequencies, dominant_wavelengths)
-        self.batch = batch
-
-    @property
-    def peak_speed(self) -> float:
-        """Speed (m/s) of the largest DAF."""
-        return float(self.speeds[int(np.argmax(self.daf))])
-
-    def __repr__(self) -> str:
-        return (f"<DafSpeedMap: {self.speeds.size} speeds {self.speeds.min():g}-"
-                f"{self.speeds.max():g} m/s, max DAF {self.daf.max():.3f} at "
-                f"{self.peak_speed:g} m/s>")
-
-    def to_pandas(self) -> pd.Series:
-        """The DAF as a Series indexed by ``"speed (m/s)"``."""
-        return pd.Series(self.daf, index=pd.Index(self.speeds, name="speed (m/s)"), name="daf")
-
-    def to_xarray(self):
-        """The DAF as an :class:`xarray.DataArray` over ``speed``, metadata in ``attrs``."""
-        import xarray as xr
-
-        return xr.DataArray(
-            self.daf, coords={"speed": ("speed", self.speeds, {"units": "m/s"})},
-            dims="speed", name="daf",
-            attrs={"static": self.static, "window": str(self.window),
-                   "bridge_frequencies_Hz": self.bridge_frequencies.tolist(),
-                   "dominant_wavelengths_m": self.dominant_wavelengths.tolist()})
-
-    def plot(self, **kwargs):
-        """DAF against speed, resonance speeds marked; see
-        :func:`vbictl.plotting.daf_vs_speed_plot`."""
-        from .plotting import daf_vs_speed_plot
-
-        return daf_vs_speed_plot(self, **kwargs)
-
-
-def dominant_wavelengths(profile, count: int = 3, *, band=None,
-                         min_ratio: float = 0.1) -> np.ndarray:
-    """Wavelengths (m) of the largest peaks of a profile's elevation amplitude spectrum.
-
-    The elevation is linearly detrended, Hann-windowed and zero-padded 8 times, and the
-    ``count`` highest local maxima of the amplitude spectrum that reach ``min_ratio`` of
-    the largest are returned, largest first, each refined between bins.
-
-    Parameters
-    ----------
-    profile : vbictl.Profile
-    count : int, optional
-        How many, >= 1 (fewer if the spectrum has fewer peaks).
-    band : (float, float), optional
-        ``(lambda_min, lambda_max)`` (m) to search; default from ``4 dx`` to half the
-        profile length.
-    min_ratio : float, optional
-        Smallest amplitude relative to the largest peak, in ``[0, 1)`` (default 0.1).
-
-    Returns
-    -------
-    numpy.ndarray
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from vbictl import Profile
-    >>> x = np.arange(0, 200, 0.05)
-    >>> p = Profile(0.004 * np.sin(2 * np.pi * x / 6.0) + 0.001 * np.sin(2 * np.pi * x / 2.5),
-    ...             dx=0.05)
-    >>> np.round(dominant_wavelengths(p, 2), 2)
-    array([6. , 2.5])
-    """
-    import scipy.signal
-
-    from .profiles import Profile
-
-    if not isinstance(profile, Profile):
-        raise TypeError(f"profile must be a vbictl Profile, got {type(profile).__name__}")
-    count = check.positive_int("count", count)
-    min_ratio = check.in_range("min_ratio", min_ratio, 0.0, 1.0)
-    lo, hi = (4 * profile.dx, profile.length / 2) if band is None else band
-    lo, hi = check.positive("band[0]", lo), check.positive("band[1]", hi)
-    if hi <= lo:
-        raise ValueError(f"band must be (lambda_min, lambda_max) with lambda_min < lambda_max, "
-                         f"got ({lo:g}, {hi:g})")
-    z = scipy.signal.detrend(profile.elevation) * np.hanning(len(profile))
-    nfft = 8 * len(profile)
-    amp = np.abs(np.fft.rfft(z, nfft))
-    n = np.fft.rfftfreq(nfft, profile.dx)
-    peaks, _ = scipy.signal.find_peaks(amp)
-    peaks = peaks[(n[peaks] >= 1 / hi) & (n[peaks] <= 1 / lo)]
-    if peaks.size == 0:
-        return np.zeros(0)
-    # Window side lobes are local maxima too (Hann: -31 dB); a feature must reach
-    # min_ratio of the largest peak to count as dominant.
-    peaks = peaks[amp[peaks] >= min_ratio * amp[peaks].max()]
-    best = peaks[np.argsort(amp[peaks])[::-1][:count]]
-    # Gaussian (log-parabolic) interpolation between bins: exact for a Gaussian lobe,
-    # close for Hann's main lobe.
-    la, l0, lb = (np.log(np.maximum(amp[best + k], 1e-300)) for k in (-1, 0, 1))
-    shift = 0.5 * (la - lb) / (la - 2 * l0 + lb)
-    return 1.0 / (n[best] + shift * (n[1] - n[0]))
-
-
-def daf_vs_speed(bridge, vehicle, profile, speeds, *, bridge_start: float = 0.0,
-                 static: str = "model", window=None, sense: str = "down", wavelengths=None,
-                 n_dominant: int = 3, dt: float | None = None) -> DafSpeedMap:
-    """Dynamic amplification of one bridge over a range of speeds, batched.
-
-    Runs :func:`vbictl.batch_crossings` (one vectorised batch, one member per speed) and
-    finds the speeds at which the profile's dominant wavelengths force the bridge at
-    resonance, ``v = f_j lambda`` (study notes, "Targeting spatial frequencies").
-
-    Parameters
-    ----------
-    bridge : vbictl.Bridge
-    vehicle : vbictl.Vehicle
-    profile : vbictl.Profile or None
-        Road elevation along the path, covering the approach and the span.
-    speeds : array_like
-        Speeds (m/s), > 0.
-    bridge_start : float, optional
-        Station of the first support (m).
-    static : {"model", "beam"}, optional
-        DAF reference (see :meth:`vbictl.CrossingResponse.daf`).
-    window : None, str or (s_start, s_end), optional
-        Span window of the maximum.
-    sense : {"down", "up", "abs"}, optional
-        Which peak (see :meth:`vbictl.CrossingResponse.daf`).
-    wavelengths : array_like, optional
-        Wavelengths (m) to mark instead of the profile's own dominant ones.
-    n_dominant : int, optional
-        How many dominant wavelengths to find (default 3). They are searched only
-        where they can resonate in the swept range, ``lambda`` in
-        ``[min(speeds) / f_max, max(speeds) / f_1]``, by :func:`dominant_wavelengths`.
-    dt : float, optional
-        Largest time step (s), as in :func:`vbictl.batch_crossings`.
-
-    Returns
-    -------
-    DafSpeedMap
-
-    Examples
-    --------
-    >>> import numpy as np, vbictl as vb
-    >>> b = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
-    >>> x = np.arange(0.0, 60.0, 0.1)
-    >>> road = vb.Profile(0.003 * np.sin(2 * np.pi * x / 5.0), dx=0.1)
-    >>> res = daf_vs_speed(b, vb.SprungMass.from_frequency(5e3, 1.5, 0.1), road,
-    ...                    [10.0, 15.0, 20.0, 25.0], bridge_start=20.0)
-    >>> np.round(res.resonance_speeds, 1)
-    array([[20.]])
-    >>> res.peak_speed
-    20.0
-    """
-    from .simulate import batch_crossings
-
-    v = _positive_array("speeds", np.atleast_1d(speeds)).ravel()
-    n_dominant = check.positive_int("n_dominant", n_dominant)
-    check.choice("static", static, ("model", "beam"))
-    f_b = np.asarray(bridge.frequencies, dtype=float)
-    if wavelengths is not None:
-        lam = _positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
-    elif profile is None:
-        lam = np.zeros(0)
-    else:
-        lo = max(v.min() / f_b.max(), 4 * profile.dx)
-        hi = min(v.max() / f_b.min(), profile.length / 2)
-        lam = (dominant_wavelengths(profile, n_dominant, band=(lo, hi)) if hi > lo
-               else np.zeros(0))
-    batch = batch_crossings(bridge, vehicle, profile, v, bridge_start=bridge_start, dt=dt,
-                            static=static, window=window, sense=sense)
-    daf = np.asarray(batch["daf"], dtype=float).reshape(v.size, -1)[:, 0]
-    return DafSpeedMap(v, daf, static, window, f_b, lam, batch)

@@ -8,7 +8,9 @@ one dimension per swept parameter and one variable per metric. It can run on a
 dask cluster (``client=``) and resume after an interruption (``checkpoint=``).
 :func:`monte_carlo` draws random phases and profile positions for the notes'
 phase-angle and profile-position studies and :func:`summarize` reports the
-spread, not only the mean.
+spread, not only the mean. :func:`daf_vs_speed` maps one bridge's DAF over a range of
+speeds with the profile's :func:`dominant_wavelengths` and their resonance speeds
+(:class:`DafSpeedMap`).
 
 Parameters a :class:`Scenario` understands (SI units):
 
@@ -43,6 +45,7 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 
 from . import _validation as check
@@ -55,7 +58,8 @@ from .simulate import START_CONVENTIONS, batch_crossings
 from .units import ft, inch, slinch
 from .vehicles import SprungMass
 
-__all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "Scenario", "monte_carlo", "summarize", "sweep"]
+__all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "DafSpeedMap", "Scenario", "daf_vs_speed",
+           "dominant_wavelengths", "monte_carlo", "summarize", "sweep"]
 
 #: Generated profiles a :class:`Scenario` keeps for reuse (the most recently used).
 PROFILE_CACHE = 64
@@ -704,3 +708,210 @@ def summarize(ds: xr.Dataset, dim: str = "sample", percentiles=(5, 50, 95)):
             row["P(IM > 33%)"] = float(np.mean(x > AASHTO_IM))
         rows[name] = row
     return pd.DataFrame(rows).T
+
+
+# --------------------------------------------------------------------------- speed maps
+class DafSpeedMap:
+    """DAF of a bridge crossing against vehicle speed, with the profile's resonance speeds.
+
+    Attributes
+    ----------
+    speeds : numpy.ndarray
+        (m/s), as given.
+    daf : numpy.ndarray
+        DAF at each speed (with :attr:`static` and :attr:`window`).
+    static : str
+        ``"model"`` or ``"beam"`` (see :meth:`vbictl.CrossingResponse.daf`).
+    window : None, str or tuple
+        The DAF window.
+    bridge_frequencies : numpy.ndarray
+        Uncoupled bridge frequencies ``f_j`` (Hz).
+    dominant_wavelengths : numpy.ndarray
+        Wavelengths ``lambda_k`` (m) of the profile's dominant features.
+    resonance_speeds : numpy.ndarray
+        ``v = f_j lambda_k`` (m/s), shape ``(n_modes, n_wavelengths)``.
+    batch : dict
+        All summary metrics of the crossings (:class:`vbictl.BatchResult`).
+
+    Examples
+    --------
+    >>> import vbictl as vb
+    >>> b = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
+    >>> res = daf_vs_speed(b, vb.MovingForce(1e5), None, [10.0, 30.0], wavelengths=[5.0])
+    >>> res.resonance_speeds.tolist(), res.to_pandas().round(3).tolist()
+    ([[20.0]], [1.05, 1.174])
+    """
+
+    def __init__(self, speeds, daf, static, window, bridge_frequencies, dominant_wavelengths,
+                 batch):
+        self.speeds = speeds
+        self.daf = daf
+        self.static = static
+        self.window = window
+        self.bridge_frequencies = bridge_frequencies
+        self.dominant_wavelengths = dominant_wavelengths
+        self.resonance_speeds = np.outer(bridge_frequencies, dominant_wavelengths)
+        self.batch = batch
+
+    @property
+    def peak_speed(self) -> float:
+        """Speed (m/s) of the largest DAF."""
+        return float(self.speeds[int(np.argmax(self.daf))])
+
+    def __repr__(self) -> str:
+        return (f"<DafSpeedMap: {self.speeds.size} speeds {self.speeds.min():g}-"
+                f"{self.speeds.max():g} m/s, max DAF {self.daf.max():.3f} at "
+                f"{self.peak_speed:g} m/s>")
+
+    def to_pandas(self) -> pd.Series:
+        """The DAF as a Series indexed by ``"speed (m/s)"``."""
+        return pd.Series(self.daf, index=pd.Index(self.speeds, name="speed (m/s)"), name="daf")
+
+    def to_xarray(self):
+        """The DAF as an :class:`xarray.DataArray` over ``speed``, metadata in ``attrs``."""
+        return xr.DataArray(
+            self.daf, coords={"speed": ("speed", self.speeds, {"units": "m/s"})},
+            dims="speed", name="daf",
+            attrs={"static": self.static, "window": str(self.window),
+                   "bridge_frequencies_Hz": self.bridge_frequencies.tolist(),
+                   "dominant_wavelengths_m": self.dominant_wavelengths.tolist()})
+
+    def plot(self, **kwargs):
+        """DAF against speed, resonance speeds marked; see
+        :func:`vbictl.plotting.daf_vs_speed_plot`."""
+        from .plotting import daf_vs_speed_plot
+
+        return daf_vs_speed_plot(self, **kwargs)
+
+
+def dominant_wavelengths(profile, count: int = 3, *, band=None,
+                         min_ratio: float = 0.1) -> np.ndarray:
+    """Wavelengths (m) of the largest peaks of a profile's elevation amplitude spectrum.
+
+    The elevation is linearly detrended, Hann-windowed and zero-padded 8 times, and the
+    ``count`` highest local maxima of the amplitude spectrum that reach ``min_ratio`` of
+    the largest are returned, largest first, each refined between bins.
+
+    Parameters
+    ----------
+    profile : vbictl.Profile
+    count : int, optional
+        How many, >= 1 (fewer if the spectrum has fewer peaks).
+    band : (float, float), optional
+        ``(lambda_min, lambda_max)`` (m) to search; default from ``4 dx`` to half the
+        profile length.
+    min_ratio : float, optional
+        Smallest amplitude relative to the largest peak, in ``[0, 1)`` (default 0.1).
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from vbictl import Profile
+    >>> x = np.arange(0, 200, 0.05)
+    >>> p = Profile(0.004 * np.sin(2 * np.pi * x / 6.0) + 0.001 * np.sin(2 * np.pi * x / 2.5),
+    ...             dx=0.05)
+    >>> np.round(dominant_wavelengths(p, 2), 2)
+    array([6. , 2.5])
+    """
+    import scipy.signal
+
+    if not isinstance(profile, Profile):
+        raise TypeError(f"profile must be a vbictl Profile, got {type(profile).__name__}")
+    count = check.positive_int("count", count)
+    min_ratio = check.in_range("min_ratio", min_ratio, 0.0, 1.0)
+    lo, hi = (4 * profile.dx, profile.length / 2) if band is None else band
+    lo, hi = check.positive("band[0]", lo), check.positive("band[1]", hi)
+    if hi <= lo:
+        raise ValueError(f"band must be (lambda_min, lambda_max) with lambda_min < lambda_max, "
+                         f"got ({lo:g}, {hi:g})")
+    z = scipy.signal.detrend(profile.elevation) * np.hanning(len(profile))
+    nfft = 8 * len(profile)
+    amp = np.abs(np.fft.rfft(z, nfft))
+    n = np.fft.rfftfreq(nfft, profile.dx)
+    peaks, _ = scipy.signal.find_peaks(amp)
+    peaks = peaks[(n[peaks] >= 1 / hi) & (n[peaks] <= 1 / lo)]
+    if peaks.size == 0:
+        return np.zeros(0)
+    # Window side lobes are local maxima too (Hann: -31 dB); a feature must reach
+    # min_ratio of the largest peak to count as dominant.
+    peaks = peaks[amp[peaks] >= min_ratio * amp[peaks].max()]
+    best = peaks[np.argsort(amp[peaks])[::-1][:count]]
+    # Gaussian (log-parabolic) interpolation between bins: exact for a Gaussian lobe,
+    # close for Hann's main lobe.
+    la, l0, lb = (np.log(np.maximum(amp[best + k], 1e-300)) for k in (-1, 0, 1))
+    shift = 0.5 * (la - lb) / (la - 2 * l0 + lb)
+    return 1.0 / (n[best] + shift * (n[1] - n[0]))
+
+
+def daf_vs_speed(bridge, vehicle, profile, speeds, *, bridge_start: float = 0.0,
+                 static: str = "model", window=None, sense: str = "down", wavelengths=None,
+                 n_dominant: int = 3, dt: float | None = None) -> DafSpeedMap:
+    """Dynamic amplification of one bridge over a range of speeds, batched.
+
+    Runs :func:`vbictl.batch_crossings` (one vectorised batch, one member per speed) and
+    finds the speeds at which the profile's dominant wavelengths force the bridge at
+    resonance, ``v = f_j lambda`` (study notes, "Targeting spatial frequencies").
+
+    Parameters
+    ----------
+    bridge : vbictl.Bridge
+    vehicle : vbictl.Vehicle
+    profile : vbictl.Profile or None
+        Road elevation along the path, covering the approach and the span.
+    speeds : array_like
+        Speeds (m/s), > 0.
+    bridge_start : float, optional
+        Station of the first support (m).
+    static : {"model", "beam"}, optional
+        DAF reference (see :meth:`vbictl.CrossingResponse.daf`).
+    window : None, str or (s_start, s_end), optional
+        Span window of the maximum.
+    sense : {"down", "up", "abs"}, optional
+        Which peak (see :meth:`vbictl.CrossingResponse.daf`).
+    wavelengths : array_like, optional
+        Wavelengths (m) to mark instead of the profile's own dominant ones.
+    n_dominant : int, optional
+        How many dominant wavelengths to find (default 3). They are searched only
+        where they can resonate in the swept range, ``lambda`` in
+        ``[min(speeds) / f_max, max(speeds) / f_1]``, by :func:`dominant_wavelengths`.
+    dt : float, optional
+        Largest time step (s), as in :func:`vbictl.batch_crossings`.
+
+    Returns
+    -------
+    DafSpeedMap
+
+    Examples
+    --------
+    >>> import numpy as np, vbictl as vb
+    >>> b = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
+    >>> x = np.arange(0.0, 60.0, 0.1)
+    >>> road = vb.Profile(0.003 * np.sin(2 * np.pi * x / 5.0), dx=0.1)
+    >>> res = daf_vs_speed(b, vb.SprungMass.from_frequency(5e3, 1.5, 0.1), road,
+    ...                    [10.0, 15.0, 20.0, 25.0], bridge_start=20.0)
+    >>> np.round(res.resonance_speeds, 1)
+    array([[20.]])
+    >>> res.peak_speed
+    20.0
+    """
+    v = check.positive_array("speeds", np.atleast_1d(speeds)).ravel()
+    n_dominant = check.positive_int("n_dominant", n_dominant)
+    check.choice("static", static, ("model", "beam"))
+    f_b = np.asarray(bridge.frequencies, dtype=float)
+    if wavelengths is not None:
+        lam = check.positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
+    elif profile is None:
+        lam = np.zeros(0)
+    else:
+        lo = max(v.min() / f_b.max(), 4 * profile.dx)
+        hi = min(v.max() / f_b.min(), profile.length / 2)
+        lam = (dominant_wavelengths(profile, n_dominant, band=(lo, hi)) if hi > lo
+               else np.zeros(0))
+    batch = batch_crossings(bridge, vehicle, profile, v, bridge_start=bridge_start, dt=dt,
+                            static=static, window=window, sense=sense)
+    daf = np.asarray(batch["daf"], dtype=float).reshape(v.size, -1)[:, 0]
+    return DafSpeedMap(v, daf, static, window, f_b, lam, batch)
