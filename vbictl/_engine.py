@@ -26,6 +26,11 @@ below, vectorised over the batch (one Python-level RK4 step per grid step),
 and the numba kernels of :mod:`vbictl._engine_numba` (optional dependency),
 which agree with it to rounding; ``docs/performance.md`` has the design and
 the measurements.
+
+The import circle with :mod:`vbictl._engine_numba` (and its background compiler
+:mod:`vbictl._jit`) is deliberate: numba is optional, so :func:`run` imports the kernels
+only when they are chosen, and the kernels take the problem type, the vehicle block and
+the record layout from here rather than keep second copies.
 """
 
 from __future__ import annotations

@@ -55,6 +55,7 @@ import numpy as np
 
 from . import _validation as check
 from ._crossing import check_start
+from ._format import span_text, spec_label
 from ._validation import ParameterError, literal
 from .bridges import Bridge
 from .metrics import AASHTO_IM, DAF_SENSES, static_reference
@@ -355,19 +356,6 @@ class TrackAssessment:
         return self.vehicle_start + self.offset
 
 
-def _spec_label(length: float, tolerance: float) -> str:
-    """``(10 ft, 1/8 in)`` -> ``"1/8 in / 10 ft"`` (US spec names read that way)."""
-    tol_in = tolerance / inch
-    for den in (2, 4, 8, 16, 32, 64):
-        num = tol_in * den
-        if abs(num - round(num)) < 1e-9 and round(num) > 0:
-            frac = f"{round(num)}/{den}" if den > 1 and round(num) % den else f"{tol_in:g}"
-            break
-    else:
-        frac = f"{tol_in:.4g}"
-    return f"{frac} in / {length / ft:g} ft"
-
-
 @dataclass
 class Assessment:
     """The result of :func:`assess`: every number of the ``vbictl assess`` report.
@@ -517,7 +505,7 @@ class Assessment:
             text = f"{t.name}: IRI {t.iri.value * 63.36:.0f} in/mi over the profile"
             if on_bridge is not None:
                 text += f", {on_bridge * 63.36:.0f} in/mi on the span"
-            failed = [_spec_label(c.length, c.tolerance) for c in t.straightedge if not c.passed]
+            failed = [spec_label(c.length, c.tolerance) for c in t.straightedge if not c.passed]
             text += ("; it fails the " + " and ".join(failed) + " straightedge specification"
                      + ("s" if len(failed) > 1 else "") if failed
                      else "; it meets every straightedge specification checked") + "."
@@ -614,7 +602,7 @@ class Assessment:
         from .units import lbf
 
         b = self.bridge
-        out = [(f"bridge    {_span_text(b)}, f1 = {b.frequencies[0]:.3f} Hz, "
+        out = [(f"bridge    {span_text(b)}, f1 = {b.frequencies[0]:.3f} Hz, "
                f"{b.n_modes} mode(s); approach {self.bridge_start / ft:g} ft"),
                f"vehicles  {', '.join(self.vehicles)}",
                (f"speeds    {self.speeds.min() / mph:.1f} to {self.speeds.max() / mph:.1f} mph "
@@ -632,7 +620,7 @@ class Assessment:
                        f"{ci['iri'][k] * 63.36:.0f} in/mi at {ci['station'][k] / ft:.1f} ft")
             for c in t.straightedge:
                 verdict = "pass" if c.passed else f"FAIL, {len(c.violations)} violation(s)"
-                out.append(f"  straightedge {_spec_label(c.length, c.tolerance)}: {verdict}, "
+                out.append(f"  straightedge {spec_label(c.length, c.tolerance)}: {verdict}, "
                            f"max |deviation| {c.max_deviation / inch:.3f} in")
             if t.iso_fit is not None:
                 out.append(f"  ISO 8608: Gd(n0) = {t.iso_fit.gd0 * 1e6:.3g}e-6 m^3, w = "
@@ -685,15 +673,8 @@ def _isna(value) -> bool:
     return bool(pd.isna(value))
 
 
-def _span_text(b: Bridge) -> str:
-    """``"140 ft"`` or ``"140 ft (60 + 80 ft)"``."""
-    spans = np.atleast_1d(getattr(b, "span_lengths", [b.length]))
-    text = f"{b.length / ft:g} ft"
-    return text if spans.size == 1 else text + f" ({' + '.join(f'{x / ft:g}' for x in spans)} ft)"
-
-
 def _passes(profile, a: Assessment) -> dict:
-    return {_spec_label(L, tol): bool(check_straightedge(profile, L, tol).passed)
+    return {spec_label(L, tol): bool(check_straightedge(profile, L, tol).passed)
             for L, tol in a.settings["straightedges_si"]}
 
 
@@ -755,7 +736,7 @@ def _track_dict(t: TrackAssessment) -> dict:
         "iri_sections_m_per_km": t.sections,
         "continuous_iri": {"max_m_per_km": float(ci["iri"][k]), "station": float(ci["station"][k]),
                            "start": float(ci["start"][k]), "end": float(ci["end"][k])},
-        "straightedge": [{"spec": _spec_label(c.length, c.tolerance), "length": c.length,
+        "straightedge": [{"spec": spec_label(c.length, c.tolerance), "length": c.length,
                           "tolerance": c.tolerance, "kind": c.kind, "passed": c.passed,
                           "max_deviation": c.max_deviation,
                           "violations": _records(c.violations)} for c in t.straightedge],
@@ -854,7 +835,7 @@ def _remedies(stretch: Profile, straightedges, critical: dict, *, bridge, fleet,
     out = []
 
     def passes(prof):
-        return {_spec_label(L, tol): bool(check_straightedge(prof, L, tol).passed)
+        return {spec_label(L, tol): bool(check_straightedge(prof, L, tol).passed)
                 for L, tol in straightedges}
 
     def remedy(name, kind, ground, volume, max_depth, details, recommendable=True):
@@ -867,9 +848,9 @@ def _remedies(stretch: Profile, straightedges, critical: dict, *, bridge, fleet,
         try:
             g = grind(stretch, L, tol, method="optimal", machine=machine)
         except GrindingInfeasible as exc:
-            notes.append(f"{stretch.name}: grinding to {_spec_label(L, tol)}: {exc}")
+            notes.append(f"{stretch.name}: grinding to {spec_label(L, tol)}: {exc}")
             continue
-        out.append(remedy(f"grind {_spec_label(L, tol)}", "grind", g.profile, g.volume,
+        out.append(remedy(f"grind {spec_label(L, tol)}", "grind", g.profile, g.volume,
                           g.max_depth, {"ground_length": g.ground_length,
                                         "method": "optimal (machine-cuttable)", "length": L,
                                         "tolerance": tol}))
@@ -893,7 +874,7 @@ def _remedies(stretch: Profile, straightedges, critical: dict, *, bridge, fleet,
                               {"ground_length": b.ground_length, "target": b.target,
                                "feasible": b.feasible, "best_achievable": b.best_achievable,
                                "lp": dict(b.lp), "lp_difference": b.lp_difference,
-                               "specs": [_spec_label(*s_) for s_ in spec or []]}))
+                               "specs": [spec_label(*s_) for s_ in spec or []]}))
     lo, hi = critical["stopband"]
     centre = 0.5 * (lo + hi)
     rel = (hi - lo) / (hi + lo)
@@ -1078,7 +1059,7 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
                 "start": start if isinstance(start, str) else np.asarray(start).tolist(),
                 "static": static, "window": window, "sense": sense,
                 "segment_length": segment_length, "continuous_iri_base": continuous_iri_base,
-                "straightedges": [_spec_label(L, t) for L, t in straightedges],
+                "straightedges": [spec_label(L, t) for L, t in straightedges],
                 "straightedges_si": straightedges, "straightedge_kind": "rolling",
                 "stopband_margin": stopband_margin, "remedies": bool(remedies), "dt": dt,
                 "bridge_grinding": bool(remedies and bridge_grinding), "target": target,

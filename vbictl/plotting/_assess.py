@@ -17,6 +17,8 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .._format import span_text, spec_label
+from ..metrics import AASHTO_IM
 from ..units import ft, inch, kmh, lbf, mph, slinch
 from ._profiles import ground_panels
 
@@ -339,8 +341,6 @@ def _vehicles_html(a, u) -> str:
 
 
 def _track_html(a, t, pngs, suffix, u) -> str:
-    from ..assessment import _spec_label
-
     e = html.escape
     (L, lu), (E, eu), (Ri, iu) = u.length, u.elevation, u.iri
     out = [f"<h2>Profile: {e(t.name)}</h2>",
@@ -369,13 +369,13 @@ def _track_html(a, t, pngs, suffix, u) -> str:
     out.append("<h3>Straightedge compliance (rolling straightedge)</h3>")
     rows = []
     for c in t.straightedge:
-        rows.append([_spec_label(c.length, c.tolerance), _verdict(c.passed),
+        rows.append([spec_label(c.length, c.tolerance), _verdict(c.passed),
                      f"{c.max_deviation / eu:.3g}", str(len(c.violations))])
     out.append(_table(["specification", "result", f"max |deviation| ({E})", "violations"], rows))
     for c in t.straightedge:
         if len(c.violations):
             v = c.violations
-            out.append(f"<details><summary>{_spec_label(c.length, c.tolerance)}: "
+            out.append(f"<details><summary>{spec_label(c.length, c.tolerance)}: "
                        f"{len(v)} violation(s), where</summary>"
                        + _table([f"from ({L})", f"to ({L})", f"worst at ({L})",
                                  f"deviation ({E})"],
@@ -458,8 +458,6 @@ def _remedies_html(a, pngs, u) -> str:
 
 
 def _html(a, pngs, u) -> str:
-    from ..assessment import _span_text
-
     e = html.escape
     b = a.bridge
     w = a.worst
@@ -468,7 +466,7 @@ def _html(a, pngs, u) -> str:
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
         "<title>vbictl assess report</title>", f"<style>{_CSS}</style></head><body>",
         "<h1>Bridge dynamic amplification from a road profile</h1>",
-        (f"<p>vbictl assess: bridge {e(type(b).__name__)}, {_span_text(b)}, "
+        (f"<p>vbictl assess: bridge {e(type(b).__name__)}, {span_text(b)}, "
          f"f<sub>1</sub> = {b.frequencies[0]:.3f} Hz, {b.n_modes} mode(s), damping "
          f"{100 * float(b.damping_ratio[0]):g} %; approach {a.bridge_start / u.length[1]:.4g} "
          f"{u.length[0]}; vehicles {e(', '.join(a.vehicles))}; speeds "
@@ -488,7 +486,7 @@ def _html(a, pngs, u) -> str:
         f"<p>DAF = largest midspan deflection / static deflection under the vehicle's weight "
         f"(static reference '{e(a.static)}'; 'model' = the same model loaded quasi-statically, "
         f"so a crawl gives 1; 'beam' = W L³/48 EI, the notes' convention); IM = DAF − 1, "
-        f"compared with AASHTO LRFD's 33 %. Window: "
+        f"compared with AASHTO LRFD's {100 * AASHTO_IM:.0f} %. Window: "
         f"{'the whole crossing' if a.window is None else e(str(a.window))}.</p>")
     parts.append(_img(pngs["daf_speed.png"], "DAF against speed"))
     c = a.crossings
@@ -510,8 +508,8 @@ def _html(a, pngs, u) -> str:
                          f"min contact force ({F})", "lift-off"], rows))
     parts.append(f"<p><b>Worst case:</b> DAF {w['daf']:.3f} (IM {100 * w['im']:.1f} %), "
                  f"{e(w['vehicle'])} at {w['speed'] / vu:.1f} {V} on {e(w['track'])}: "
-                 + _verdict(not a.exceeds_aashto, "within AASHTO's 33 %",
-                            "exceeds AASHTO's 33 %") + ".</p>")
+                 + _verdict(not a.exceeds_aashto, f"within AASHTO's {100 * AASHTO_IM:.0f} %",
+                            f"exceeds AASHTO's {100 * AASHTO_IM:.0f} %") + ".</p>")
     if any(t.remedies for t in a.tracks):
         parts.append(_remedies_html(a, pngs, u))
     parts.append(f"<h2>Files</h2><p>summary.json (every number, SI units), crossings.csv, "

@@ -24,6 +24,10 @@ lanes (:mod:`vbictl.profiles._iri_numba`); otherwise as linear filters
 (:func:`scipy.signal.lfilter`, one complex first-order filter per pair of
 modes, with the initial state mapped to its initial condition), so no Python
 loop runs over the samples either way.
+
+The import circle with :mod:`vbictl.profiles._iri_numba` is deliberate: numba is
+optional, so this module imports the kernels only inside the call that chose them, and
+the kernels take the golden car's modes from here rather than keep a second copy.
 """
 
 from __future__ import annotations
