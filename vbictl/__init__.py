@@ -2,46 +2,63 @@
 
 Import as ``import vbictl as vb``. Names load on first use (PEP 562, as scipy does), so
 ``import vbictl`` and the ``vbictl`` command start without python-control, scipy, xarray or
-matplotlib until something needs them. The public namespace, by layer:
+matplotlib until something needs them. Every public name, by layer, in the order of
+``__all__`` (DESIGN.md 1: data flows down this list):
 
-Units
-    :mod:`vbictl.units` (``vb.units.ft``, ``vb.units.slinch``...).
-Models
-    :class:`SimplySupportedBeam`, :class:`ContinuousBeam`, :class:`LumpedBridge`,
-    :class:`ModalBridge` (any finite-element model's modes, OpenSeesPy included) (bridges);
-    :class:`SprungMass`, :class:`QuarterCar`, :class:`GoldenCar`,
-    :class:`MovingForce`, :class:`TwoAxleTruck`, :class:`VehicleGroup` (vehicles).
-    Each **is** a ``control.StateSpace`` with named signals, immutable (``.replace(...)``).
+Submodules
+    :mod:`~vbictl.units` (``vb.units.ft``, ``vb.units.slinch``...), :mod:`~vbictl.examples`
+    (the study notes' parameter sets), :mod:`~vbictl.datasets` (public reference profiles,
+    pinned and cached), :mod:`~vbictl.events`, :mod:`~vbictl.calibration`,
+    :mod:`~vbictl.remedies`, :mod:`~vbictl.studies`; and, outside ``__all__`` so that
+    ``from vbictl import *`` loads no matplotlib, :mod:`~vbictl.plotting`.
+Models (each **is** a ``control.StateSpace`` with named signals, immutable)
+    :class:`Bridge`, :class:`SimplySupportedBeam`, :class:`ContinuousBeam`,
+    :class:`LumpedBridge`, :class:`ModalBridge`; :class:`Vehicle`, :class:`SprungMass`,
+    :class:`MovingForce`, :class:`QuarterCar`, :class:`GoldenCar`, :class:`VehicleGroup`,
+    :class:`TwoAxleTruck`.
 Coupling
-    :func:`interconnect` -- the coupled, time-varying python-control system.
+    :func:`interconnect`.
 Profiles
-    :class:`Profile`.
-Reference data
-    :mod:`vbictl.datasets` -- :func:`~vbictl.datasets.fetch` a public reference profile
-    (pinned URL and SHA-256, cached), :func:`~vbictl.datasets.load_profile` it in SI.
+    :class:`Profile`; :func:`read_erd`, :func:`write_erd`, :func:`read_profile_csv`,
+    :func:`write_profile_csv`; :func:`iri`, :func:`continuous_iri`, :func:`mri`,
+    :func:`hri`, :class:`IRIResult`, :func:`iri_state_transition`, :func:`iri_gradient`;
+    :class:`ProfileSpectrum`, :func:`octave_bands`, :func:`power_at`, :func:`profile_psd`;
+    :data:`ISO8608_BAND`, :data:`ISO8608_N0`, :class:`ISO8608Fit`, :func:`fit_iso8608`,
+    :func:`iso8608_class`, :func:`iso8608_classes`, :func:`iso8608_gd0`,
+    :func:`iso8608_profile`, :func:`iso8608_psd`, :func:`profile_library`,
+    :func:`scale_to_iri`; :func:`band_edges`, :func:`bandpass`, :func:`bandstop`;
+    :class:`StraightedgeCheck`, :func:`check_straightedge`, :func:`straightedge_deviation`;
+    :data:`DEFAULT_MACHINE`, :data:`GRIND_METHODS`, :class:`GrindingInfeasible`,
+    :class:`GrindingMachine`, :class:`GrindResult`, :func:`grind`,
+    :func:`least_material_depth`.
+Metrics
+    :func:`static_reference`, :data:`DAF_WINDOWS`, :data:`DAF_SENSES`, :data:`AASHTO_IM`.
+Frequency analysis (pure LTI)
+    :class:`ResponsePSD`, :class:`SpatialFrequencyResponse`, :func:`bridge_receptance`,
+    :func:`critical_speed`, :func:`critical_wavelength`, :func:`forcing_frequency`,
+    :func:`forcing_table`, :func:`frequencies_along_span`, :func:`frozen_system`,
+    :func:`iri_gain`, :func:`response_psd`, :func:`rms_contact_force`,
+    :func:`spatial_frequency_response`, :func:`stopband_table`,
+    :func:`vehicle_force_response`.
 Simulation
-    :func:`crossing_response` -> :class:`CrossingResponse`;
-    :func:`batch_crossings` for many parameter sets at once; :func:`start_state`, the
-    state a crossing starts from (``start="slope" | "rest" | "equilibrium"``).
-Frequency analysis
-    :mod:`vbictl.frequency` -- :func:`forcing_frequency`, :func:`forcing_table`,
-    :func:`spatial_frequency_response`, :func:`iri_gain`, :func:`response_psd`,
-    :func:`frozen_system`, :func:`frequencies_along_span`, :func:`daf_vs_speed`.
+    :func:`crossing_response` -> :class:`CrossingResponse`; :func:`batch_crossings` ->
+    :class:`BatchResult`; :class:`LiftOffWarning`, :func:`time_step_limit`,
+    :func:`default_time_step`, :func:`notes_euler_response`, :func:`start_state`.
 Events and traffic
-    :mod:`vbictl.events` -- :func:`decoupled_response` (the notes' decoupled method),
-    :func:`moving_load_response`, :func:`event_sequence`, :func:`platoon_response`,
-    :func:`random_traffic`.
+    :func:`decoupled_response` -> :class:`DecoupledResponse`, :func:`moving_load_response`
+    -> :class:`MovingLoadResponse`, :func:`event_sequence` -> :class:`SequenceResponse`,
+    :func:`platoon_response` (a :class:`CrossingResponse`), :func:`random_traffic` ->
+    :class:`Traffic`.
 Calibration
-    :mod:`vbictl.calibration` -- :func:`calibrate` equivalent-beam factors to a reference,
+    :func:`calibrate` -> :class:`CalibrationResult`, :class:`CalibrationWarning`,
     :func:`scale_bridge`.
 Remedies
-    :mod:`vbictl.remedies` -- :func:`grind_for_bridge` -> :class:`BridgeGrindResult`, the
-    least machine-cuttable grinding that keeps every vehicle's DAF under a target.
-Assessment (the main job, ``vbictl assess``)
-    :func:`assess` -> :class:`Assessment`.
+    :func:`grind_for_bridge` -> :class:`BridgeGrindResult`.
 Studies
-    :mod:`vbictl.studies` -- :class:`Scenario`, :func:`sweep` and :func:`monte_carlo`
-    to ``xarray``, :func:`summarize`; dask (``client=``) and resume (``checkpoint=``).
+    :class:`Scenario`, :func:`sweep`, :func:`monte_carlo`, :func:`summarize`;
+    :func:`daf_vs_speed` -> :class:`DafSpeedMap`, :func:`dominant_wavelengths`.
+Assessment (the main job, ``vbictl assess``)
+    :func:`assess` -> :class:`Assessment` of :class:`TrackAssessment`.
 """
 
 from __future__ import annotations
@@ -51,16 +68,14 @@ import importlib
 __version__ = "0.1.0.dev0"
 
 # Where each public name lives, in the namespace's order. ``profiles`` and ``frequency``
-# export their whole ``__all__`` here (tests/test_namespace.py keeps these lists in step).
+# export their whole ``__all__`` here (tests/test_namespace.py keeps these lists in step);
+# every result class a public function returns is exported beside it.
 _PUBLIC = {
     "vbictl.bridges": ("Bridge", "SimplySupportedBeam", "ContinuousBeam", "LumpedBridge"),
     "vbictl.modal": ("ModalBridge",),
     "vbictl.vehicles": ("Vehicle", "SprungMass", "MovingForce", "QuarterCar", "GoldenCar",
                         "VehicleGroup", "TwoAxleTruck"),
     "vbictl.coupling": ("interconnect",),
-    "vbictl.simulate": ("crossing_response", "batch_crossings", "CrossingResponse",
-                        "BatchResult", "LiftOffWarning", "time_step_limit", "default_time_step",
-                        "notes_euler_response", "start_state"),
     "vbictl.profiles": (
         "Profile", "read_erd", "write_erd", "read_profile_csv", "write_profile_csv", "iri",
         "continuous_iri", "mri", "hri", "IRIResult", "iri_state_transition", "iri_gradient",
@@ -70,20 +85,24 @@ _PUBLIC = {
         "band_edges", "bandpass", "bandstop", "StraightedgeCheck", "check_straightedge",
         "straightedge_deviation", "DEFAULT_MACHINE", "GRIND_METHODS", "GrindingInfeasible",
         "GrindingMachine", "GrindResult", "grind", "least_material_depth"),
+    "vbictl.metrics": ("static_reference", "DAF_WINDOWS", "DAF_SENSES", "AASHTO_IM"),
     "vbictl.frequency": (
-        "ResponsePSD", "SpatialFrequencyResponse", "bridge_receptance",
-        "critical_speed", "critical_wavelength",
-        "forcing_frequency", "forcing_table", "frequencies_along_span", "frozen_system",
-        "iri_gain", "response_psd", "rms_contact_force", "spatial_frequency_response",
-        "stopband_table", "vehicle_force_response"),
-    "vbictl.events": ("decoupled_response", "moving_load_response", "event_sequence",
-                      "platoon_response", "random_traffic"),
+        "ResponsePSD", "SpatialFrequencyResponse", "bridge_receptance", "critical_speed",
+        "critical_wavelength", "forcing_frequency", "forcing_table", "frequencies_along_span",
+        "frozen_system", "iri_gain", "response_psd", "rms_contact_force",
+        "spatial_frequency_response", "stopband_table", "vehicle_force_response"),
+    "vbictl.simulate": ("crossing_response", "batch_crossings", "CrossingResponse",
+                        "BatchResult", "LiftOffWarning", "time_step_limit", "default_time_step",
+                        "notes_euler_response", "start_state"),
+    "vbictl.events": ("decoupled_response", "DecoupledResponse", "moving_load_response",
+                      "MovingLoadResponse", "event_sequence", "platoon_response",
+                      "SequenceResponse", "random_traffic", "Traffic"),
     "vbictl.calibration": ("calibrate", "CalibrationResult", "CalibrationWarning",
                            "scale_bridge"),
     "vbictl.remedies": ("grind_for_bridge", "BridgeGrindResult"),
-    "vbictl.assessment": ("assess", "Assessment"),
     "vbictl.studies": ("Scenario", "sweep", "monte_carlo", "summarize", "daf_vs_speed",
                        "DafSpeedMap", "dominant_wavelengths"),
+    "vbictl.assessment": ("assess", "Assessment", "TrackAssessment"),
 }
 # Submodules reachable as attributes (``vb.units.ft``, ``vb.plotting.crossing_plot``).
 _SUBMODULES = ("units", "examples", "datasets", "profiles", "frequency", "events",
@@ -91,8 +110,9 @@ _SUBMODULES = ("units", "examples", "datasets", "profiles", "frequency", "events
                "simulate", "coupling", "assessment", "modal", "metrics")
 _WHERE = {name: module for module, names in _PUBLIC.items() for name in names}
 
-__all__ = ["units", "examples", "datasets", "events", "calibration", "remedies", "studies"]
-__all__ += [name for names in _PUBLIC.values() for name in names]
+# Built once, in the docstring's order: the submodules, then each layer's names.
+__all__ = ["units", "examples", "datasets", "events", "calibration", "remedies", "studies",
+           *(name for names in _PUBLIC.values() for name in names)]
 
 
 def __getattr__(name: str):
