@@ -13,7 +13,7 @@ from vbictl.units import ft, mile
 @pytest.fixture(autouse=True)
 def only_profiles(monkeypatch):
     # test this sub-command alone, whatever else is registered
-    monkeypatch.setattr(cli, "_COMMANDS", ["profiles"])
+    monkeypatch.setattr(cli, "_COMMANDS", ["iri"])
 
 
 @pytest.fixture

@@ -18,7 +18,7 @@ from .._validation import ParameterError
 from ._common import OPTION_NAMES, UNIT_RULE
 
 # Sub-command modules, in the order they appear in ``vbictl --help``.
-_COMMANDS = ["demo", "profiles", "straightedge", "assess", "warmup"]
+_COMMANDS = ["demo", "iri", "straightedge", "assess", "warmup"]
 
 
 #: A value that starts with a minus and a digit is a (negative) value, not an option:
