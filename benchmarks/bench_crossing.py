@@ -1,8 +1,9 @@
 """One crossing by vbictl's fast engine and by python-control's input_output_response.
 
-Prints both times, their ratio and the peak difference, in one run (issue 2). The case is
-the notes' 140 ft bridge and test truck at 720 in/s over a seeded ISO 8608 class B
-profile sampled every inch with a 100 ft approach. The reference runs DOP853 with max_step
+Prints both times, their ratio and the peak difference, in one run (the reference is what a
+python-control user would otherwise run). The case is the notes' 140 ft bridge and test
+truck at 720 in/s over a seeded ISO 8608 class B profile sampled every inch with a 100 ft
+approach. The reference runs DOP853 with max_step
 equal to the profile sample time, so it resolves the profile, at rtol 1e-8 (its default
 1e-10 takes minutes here); the printed difference shows both are at least that accurate.
 

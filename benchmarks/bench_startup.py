@@ -2,9 +2,10 @@
 
 Each command runs in a fresh interpreter (wall time, best of 5, after one untimed run that
 warms the operating system's file cache); the ratio is to ``import control``, the least a
-python-control toolbox could cost if it loaded its dependencies at import. Issue 12's
-targets: ``vbictl --help`` under 1 s, and ``import vbictl`` not loading the studies layer
-(xarray) or plotting (matplotlib) until they are used.
+python-control toolbox could cost if it loaded its dependencies at import. The
+targets (``vbictl --help`` once took 5 s): ``vbictl --help`` under 1 s, and
+``import vbictl`` not loading the studies layer (xarray) or plotting (matplotlib) until
+they are used.
 
 Run: ``python benchmarks/bench_startup.py`` (about 30 s), or the ``startup`` row of
 ``benchmarks/run_all.py``.

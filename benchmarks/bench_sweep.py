@@ -1,4 +1,4 @@
-"""Sweep throughput in process (one core) and on a 2-worker dask LocalCluster (issue 5).
+"""Sweep throughput in process (one core) and on a 2-worker dask LocalCluster (dask is opt-in).
 
 A 1-mode simply supported bridge + sprung mass sweep over bridge frequency, vehicle mass
 and speed on the notes' scenario with a smooth road. Prints crossings per second for both

@@ -254,7 +254,7 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
     (["--example", "--speeds", "30ft:70ft:5ft"], "--speeds: '30ft' is not a speed"),
     (["--example", "--track", "left"], "ERD"),
     (["--example", "--target", "0.9"], "--target"),
-    # issue 17: these were tracebacks (MemoryError) or argparse's words
+    # these were once tracebacks (MemoryError) or argparse's words
     (["--example", "--speeds", "30mph:70mph:1e-9mph"], "at most 10000"),
     (["--example", "--segment-length", "1e-9ft"], "at least the profile's spacing"),
     (["--example", "--span", "140ft", "--frequency", "3Hz", "--mass", "2000slinch",
@@ -273,7 +273,7 @@ def test_bad_input_exits_2_with_one_line(argv, words, tmp_path, capsys):
 
 
 def test_empty_out_is_refused(capsys):
-    # issue 17: --out '' wrote the report into the working folder
+    # --out '' once wrote the report into the working folder
     rc, _, err = _run(["assess", "--example", "--out", ""], capsys)
     assert rc == 2 and "--out must name" in err
 
@@ -333,7 +333,7 @@ def test_vehicle_table(tmp_path, capsys):
 
 
 def test_report_folder_holds_one_run(tmp_path, monkeypatch):
-    # Issue 17: a one-track report written into a folder of a two-track one left the stale
+    # A one-track report written into a folder of a two-track one once left the stale
     # profile_2.png / psd_2.png beside it; a new report removes vbictl's files it does not
     # write (and leaves the user's own), and writes nothing when it fails part-way.
     road = vb.iso8608_profile(260 * ft, 1 * inch, road_class="A", seed=5)

@@ -1,4 +1,4 @@
-"""Calibration of equivalent-beam factors (issue 5, item 8): recover known factors from
+"""Calibration of equivalent-beam factors (the notes' stiffness factors): recover known factors from
 synthetic references made with the same model."""
 
 import numpy as np

@@ -36,7 +36,7 @@ def test_demo_bad_input_exits_2(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path), "--speed", "720"]) == 2
     assert "--speed: '720' has no unit; give a speed with its unit, e.g. --speed 720mph" \
         in capsys.readouterr().err
-    # issue 17: a negative seed named no option; an empty --out wrote into the working folder
+    # once: a negative seed named no option; an empty --out wrote into the working folder
     assert main(["demo", "--out", str(tmp_path), "--seed", "-1"]) == 2
     assert "--seed must be a non-negative integer" in capsys.readouterr().err
     assert main(["demo", "--out", ""]) == 2

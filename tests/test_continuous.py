@@ -1,4 +1,4 @@
-"""ContinuousBeam: Hermite finite-element modes checked against closed forms (issue 5, item 1)."""
+"""ContinuousBeam: Hermite finite-element modes checked against closed forms."""
 
 import numpy as np
 import pytest

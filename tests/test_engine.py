@@ -1,4 +1,4 @@
-"""The crossing engine (issue 7): accuracy against the reference solver, and equivalence
+"""The crossing engine: accuracy against the reference solver, and equivalence
 across backends (numpy, numba generic and generated kernels), batch sizes, chunking and
 record modes.
 

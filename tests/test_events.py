@@ -1,4 +1,4 @@
-"""Decoupled method, event sequences, platoons and traffic (issue 5, items 2 and 3)."""
+"""Decoupled method, event sequences, platoons and traffic."""
 
 import re
 from pathlib import Path

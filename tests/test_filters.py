@@ -32,9 +32,9 @@ def _through(filt, wavelength, *args, **kwargs):
 
 @pytest.mark.parametrize("centre", [5 * ft, 20 * ft, 50 * ft])
 def test_bandstop_attenuates_centre_keeps_passband(centre):
-    # Issue 3: a stop-band component is attenuated below 1e-3 while a pass-band component
-    # keeps its amplitude within 1 %. Components: the centre wavelength (stop band) and
-    # wavelengths 3x longer / shorter (well outside n_c (1 +- 0.2)).
+    # The filters' accuracy target: a stop-band component is attenuated below 1e-3 while a
+    # pass-band component keeps its amplitude within 1 %. Components: the centre wavelength
+    # (stop band) and wavelengths 3x longer / shorter (well outside n_c (1 +- 0.2)).
     assert _through(vb.bandstop, centre, centre) < 1e-3
     assert _through(vb.bandstop, 3 * centre, centre) == pytest.approx(1.0, abs=0.01)
     assert _through(vb.bandstop, centre / 3, centre) == pytest.approx(1.0, abs=0.01)

@@ -1,4 +1,4 @@
-"""Frequency-domain tools (issue 4, items 1-4): kinematics tables, spatial-frequency
+"""Frequency-domain tools on the separate models: kinematics tables, spatial-frequency
 responses against closed forms, the IRI response curve, and PSD propagation checked
 against a long simulated crossing."""
 

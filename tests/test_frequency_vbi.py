@@ -1,4 +1,4 @@
-"""Frequency tools on the coupled system (issue 4, items 5-6): the frozen-position system
+"""Frequency tools on the coupled system: the frozen-position system
 against uncoupled models and an independent 2-DOF eigenproblem, and speed maps of the DAF."""
 
 from __future__ import annotations

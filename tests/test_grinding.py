@@ -205,7 +205,7 @@ def _real(request, name):
 @pytest.mark.parametrize("name", ["example", "i76", pytest.param("erd", marks=pytest.mark.slow)])
 @pytest.mark.parametrize("spec", SPECS, ids=["1/8in-10ft", "1/4in-16ft"])
 def test_real_profiles_ground_to_each_spec(name, spec, request):
-    # Issue 11: on the example, I-76 span 3 and basic.erd, for 1/8 in / 10 ft and
+    # On the example, I-76 span 3 and basic.erd, for 1/8 in / 10 ft and
     # 1/4 in / 16 ft, the optimal grind meets the spec, is a machine cut, never rougher
     # (IRI and largest slope not higher); the heuristic is a machine cut that meets it too.
     p = _real(request, name)
@@ -219,5 +219,5 @@ def test_real_profiles_ground_to_each_spec(name, spec, request):
     _machine_cut(p, it.profile)
     assert g.volume <= it.volume
     # measured on the example before the machine existed: the unconstrained grind's
-    # largest slope 0.27 against the road's 0.031 (issue 11); never again
+    # largest slope 0.27 against the road's 0.031 (a cut no grinder makes); never again
     assert np.abs(np.diff(g.profile.elevation)).max() <= np.abs(np.diff(p.elevation)).max()

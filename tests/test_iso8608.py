@@ -135,7 +135,7 @@ def test_psd_of_generated_profile_matches_target(w):
 
 @pytest.mark.parametrize("w", [1.5, 2.0, 3.5])
 def test_fit_recovers_gd0_and_waviness(w):
-    # Issue 3: the fit recovers Gd(n0) within 10 % and w within 0.1 (20 km profile).
+    # The fit's accuracy target: it recovers Gd(n0) within 10 % and w within 0.1 (20 km profile).
     p = vb.iso8608_profile(20_000.0, 0.1, gd0=256e-6, waviness=w, seed=21)
     f = vb.fit_iso8608(p)
     assert f.gd0 == pytest.approx(256e-6, rel=0.10)
@@ -197,14 +197,14 @@ def test_validation_files_waviness(shared_data):
         assert f.road_class == vb.iso8608_class(gd_name)
 
 
-# -- IRI (uses vbictl.iri, the other half of issue 3) ---------------------------------------
+# -- IRI of generated profiles (uses vbictl.iri) --------------------------------------------
 @needs_iri
 def test_mean_iri_of_w2_profiles():
     # Closed form: for w = 2 the slope PSD is white, (2 pi n0)^2 Gd(n0); the golden car's
     # suspension rate is Gaussian, mean |.| = sqrt(2/pi) RMS, which integrating |H|^2 with the
     # 250 mm moving average gives IRI = 0.5431 sqrt(Gd(n0)/1e-6) m/km (band 0.011-2.83 loses
     # 0.002 %). Eight 5 km realisations at dx = 0.05 m (moving average exactly 5 samples)
-    # scatter by 0.2 % each; tolerance 1 % (issue 3).
+    # scatter by 0.2 % each; tolerance 1 % (the IRI's accuracy target).
     gd0 = 256e-6
     values = [vb.iri(vb.iso8608_profile(5000.0, 0.05, gd0=gd0, seed=s)).value for s in range(8)]
     assert np.mean(values) == pytest.approx(0.5431 * np.sqrt(gd0 / 1e-6), rel=0.01)

@@ -1,8 +1,8 @@
 """The public namespace: one import path, every name resolvable, loaded on first use.
 
 ``import vbictl`` and ``vbictl --help`` must not pay for python-control, scipy, xarray or
-matplotlib (issue 12: ``vbictl --help`` took 5 s, ``import vbictl`` 3.5-5 s, most of it in
-libraries the call did not use).
+matplotlib (before the lazy loading ``vbictl --help`` took 5 s, ``import vbictl`` 3.5-5 s,
+most of it in libraries the call did not use).
 """
 
 from __future__ import annotations

@@ -125,7 +125,7 @@ def test_extend_adds_flat_road_and_says_so():
 
 
 def test_profile_owns_its_samples():
-    # Issue 17: a Profile kept a view of the caller's array, so a NaN written into it later
+    # Once: a Profile kept a view of the caller's array, so a NaN written into it later
     # reached iri() and daf() unannounced. It keeps a read-only copy.
     z = np.zeros(2000)
     p = Profile(z, 0.05)
@@ -138,7 +138,7 @@ def test_profile_owns_its_samples():
 @pytest.mark.parametrize("bad, words", [(np.array([1 + 1j, 2.0]), "complex"),
                                         (["1", "2"], "strings"), ([True, False], "booleans")])
 def test_profile_refuses_values_that_are_not_real_numbers(bad, words):
-    # Issue 17: complex elevations and numeric strings were cast silently.
+    # Complex elevations and numeric strings were once cast silently.
     with pytest.raises(TypeError, match=f"elevation must be an array of real numbers, got {words}"):
         Profile(bad, 0.1)
 

@@ -1,4 +1,4 @@
-"""Nothing silently wrong (issue 17): families of bad input, each refused with an error that
+"""Nothing silently wrong: families of bad input, each refused with an error that
 names the parameter or the file and line, never cast, truncated or wrapped."""
 
 from __future__ import annotations
@@ -109,7 +109,7 @@ def test_profile_files(tmp_path):
         20.0, 3.0, 1e7, calibration=np.array(["beam"])), "calibration must be one of"),
 ])
 def test_model_parameters_are_named_when_wrong(build, words):
-    # Issue 17: "could not convert string to float" without the name, None read as nan,
+    # Once: "could not convert string to float" without the name, None read as nan,
     # EI="3" and EI=True accepted, an array calibration tripping numpy's truth value.
     with pytest.raises(TypeError, match=words):
         build()

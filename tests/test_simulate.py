@@ -43,7 +43,8 @@ rough_profile = random_walk_profile
 @pytest.mark.parametrize("zeta", [0.0, 0.02])
 def test_fryba_moving_force(n_modes, zeta):
     # Fryba (1972) moving constant force, modal series in closed form (tests/_reference.py);
-    # tolerance 1e-6 of the peak (issue 2), with time past the exit to cover free vibration.
+    # tolerance 1e-6 of the peak (the engine's accuracy target), with time past the exit to
+    # cover free vibration.
     # dt: 200 steps per period of the highest mode (the default 50 gives ~1e-5).
     bridge = notes_bridge(damping_ratio=zeta, n_modes=n_modes)
     P, v = 1e5, 30.0
@@ -459,7 +460,7 @@ def test_batch_refuses_members_of_another_geometry():
 
 
 def test_daf_never_silently_nan_or_zero():
-    # Issue 17: output_points=[0.0] gave daf() = nan with only a RuntimeWarning, a window
+    # Once: output_points=[0.0] gave daf() = nan with only a RuntimeWarning, a window
     # outside the crossing gave batch DAF 0, point=5 a bare IndexError, point=-1 wrapped.
     b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4)
     truck = vb.SprungMass.from_frequency(1e4, 3.0, 0.1)
@@ -481,7 +482,7 @@ def test_daf_never_silently_nan_or_zero():
     ({"speed": 1e-6}, "position step"), ({"speed": 20.0, "dt": 1e-9}, "position step"),
     ({"speed": 20.0, "until": 1e7}, "of travel"), ({"speed": 20.0, "n_modes": 200}, "200 mode")])
 def test_oversized_simulations_are_refused_before_allocating(kwargs, words):
-    # Issue 17: speed=1e-6 asked for 79 GiB, dt=1e-9 18.6 GiB, n_modes=200 67 GiB,
+    # Once: speed=1e-6 asked for 79 GiB, dt=1e-9 18.6 GiB, n_modes=200 67 GiB,
     # until=1e7 ran into a MemoryError: refused at once with the estimate and what to change.
     b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4,
                                               n_modes=kwargs.pop("n_modes", 1))
@@ -494,7 +495,7 @@ def test_oversized_simulations_are_refused_before_allocating(kwargs, words):
 
 
 def test_reference_method_shows_its_progress(capsys):
-    # Issue 17: the python-control path ran for minutes with no sign of life.
+    # The python-control path once ran for minutes with no sign of life.
     b = vb.SimplySupportedBeam.from_frequency(10.0, 4.0, mass=2e4)
     truck = vb.SprungMass.from_frequency(1e4, 3.0, 0.1)
     ref = vb.crossing_response(b, truck, speed=20.0, method="reference", show_progress=True)
@@ -507,7 +508,7 @@ def test_reference_method_shows_its_progress(capsys):
 
 @pytest.mark.parametrize("backend", ["numpy", pytest.param("numba", marks=needs_numba)])
 def test_batch_of_own_profiles_runs_in_groups_with_the_same_results(monkeypatch, backend):
-    # Issue 17: a profile per member cost ~150 KB a member at once (3.5 GB at 20,000); the
+    # Once: a profile per member cost ~150 KB a member at once (3.5 GB at 20,000); the
     # members now run in groups whose tables fit TABLE_BYTES, with identical results. Each
     # backend is named: "auto" may run a later call on a kernel compiled in the meantime,
     # equal to rounding only.

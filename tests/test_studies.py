@@ -121,7 +121,7 @@ def test_resume_after_interruption_is_identical(tmp_path, monkeypatch):
 
 
 def test_checkpoint_is_keyed_on_the_profile_content(tmp_path):
-    # Issue 17: two measured profiles of one name and length had the same repr, so the second
+    # Once: two measured profiles of one name and length had the same repr, so the second
     # sweep got the first one's DAFs back from the checkpoint. The identity is the samples.
     base = vb.iso8608_profile(40.0, 0.1, road_class="C", seed=1, name="measured")
     other = vb.Profile(3.0 * base.elevation, base.dx, name="measured")
@@ -205,7 +205,7 @@ def test_bad_study_arguments():
 
 
 def test_generated_profiles_are_cached_within_bounds():
-    # Issue 17: the scenario kept every generated profile, one per Monte Carlo realisation
+    # Once: the scenario kept every generated profile, one per Monte Carlo realisation
     # (24 KB a sample: 3 GB at 10^5); it keeps the most recently used PROFILE_CACHE.
     s = Scenario(span=20.0, approach=8.0, iri=100.0, profile_dx=0.5)
     first = s.build(realisation=0)[2]
@@ -239,7 +239,7 @@ def test_resume_with_another_chunk_size_is_refused(tmp_path):
 
 
 def test_two_writers_on_one_checkpoint(tmp_path):
-    # Issue 17: two processes on one checkpoint shared a temporary name and one died. Each
+    # Once: two processes on one checkpoint shared a temporary name and one died. Each
     # chunk is now written under a name of its own and renamed atomically: both finish, with
     # the same results, and no temporary file is left.
     import subprocess
