@@ -48,6 +48,7 @@ from __future__ import annotations
 import csv
 import math
 import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -941,6 +942,134 @@ def _rows(batch, track, vehicle_name, speeds, statics, static, points, remedy=No
     return rows
 
 
+@dataclass(frozen=True)
+class _Run:
+    """The checked inputs of one :func:`assess` call, shared by its tracks."""
+
+    bridge: Bridge
+    fleet: dict
+    speeds: np.ndarray
+    bridge_start: float
+    vehicle_start: float | None
+    static: str
+    window: object
+    sense: str
+    segment_length: float
+    continuous_iri_base: float
+    straightedges: list
+    stopband_margin: float
+    remedies: bool
+    bridge_grinding: bool
+    target: float
+    machine: GrindingMachine
+    start: object
+    dt: float | None
+
+
+@contextmanager
+def _progress(total: int, show: bool | None):
+    """The assessment's progress bar (tqdm; ``show=None``: only on a terminal), closed
+    however the assessment ends."""
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=total, desc="assess", disable=(not show) if show is not None else None,
+               leave=False)
+    try:
+        yield bar
+    finally:
+        bar.close()
+
+
+@contextmanager
+def _lift_off_recorded():
+    """Silence :class:`LiftOffWarning` inside (the assessment reports every lift-off in one
+    line of its warnings instead) and pass every other warning on to the caller."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", LiftOffWarning)
+        yield
+    for wmsg in caught:
+        if not issubclass(wmsg.category, LiftOffWarning):
+            warnings.warn_explicit(wmsg.message, wmsg.category, wmsg.filename, wmsg.lineno)
+
+
+def _assess_track(name: str, p: Profile, run: _Run, notes: list, bar, *,
+                  name_lift_offs: bool) -> tuple[TrackAssessment, list, list, list]:
+    """One wheel track: roughness, spectrum, remedies, then every vehicle's crossings of
+    the track as measured and of each remedy.
+
+    Returns the track's :class:`TrackAssessment`, its crossing rows as measured, its
+    remedies' crossing rows and its lift-offs ``(where, vehicle, mph)`` (``where`` names
+    the track too when ``name_lift_offs``). Data warnings go to ``notes``.
+    """
+    bridge, fleet, v, bridge_start = run.bridge, run.fleet, run.speeds, run.bridge_start
+    points = np.asarray(bridge.output_points, dtype=float)
+    all_off = np.concatenate([np.asarray(veh.axle_offsets, float) for veh in fleet.values()])
+    bar.set_postfix_str(f"{name}: roughness")
+    tol = 1e-9 * p.dx
+    x0 = p.start if run.vehicle_start is None else check.real("vehicle_start",
+                                                              run.vehicle_start)
+    if not p.start - tol <= x0 < p.end - p.dx + tol:
+        raise ValueError(f"vehicle_start must be a station of track {name!r}, from "
+                         f"{p.start:g} to {p.end - p.dx:g} m, got {x0:g}")
+    # the vehicle starts at the first sample at or after vehicle_start
+    driven = p if x0 <= p.start + tol else p.slice(x0, p.end)
+    x0 = driven.start
+    q = Profile(driven.elevation, p.dx, 0.0, name=name, metadata=p.metadata)
+    x_end, until = _crossing_end(q, bridge, all_off, bridge_start, notes)
+    stretch = _stretch(q, x_end - float(np.min(all_off)))
+    r = iri(p, segment_length=run.segment_length)
+    sections = _sections(p, x0, bridge_start, bridge.length)
+    ci = continuous_iri(p, run.continuous_iri_base)
+    se = [check_straightedge(p, L, t) for L, t in run.straightedges]
+    spectrum = profile_psd(p)
+    try:
+        fit, fit_err = fit_iso8608(p), None
+    except ValueError as exc:
+        fit, fit_err = None, str(exc)
+    crit = _critical(spectrum, bridge, v, run.stopband_margin)
+    bar.update()
+    rems = []
+    if run.remedies:
+        bar.set_postfix_str(f"{name}: remedies")
+        rems = _remedies(stretch, run.straightedges, crit, bridge=bridge, fleet=fleet,
+                         speeds=v, bridge_start=bridge_start, until=until,
+                         static=run.static, window=run.window, dt=run.dt,
+                         machine=run.machine, target=run.target,
+                         bridge_grinding=run.bridge_grinding, notes=notes,
+                         start=run.start, sense=run.sense)
+        bar.update()
+    profiles = [stretch] + [rm.profile for rm in rems]
+    labels = ["as measured"] + [rm.name for rm in rems]
+    rows, rem_rows, lifted = [], [], []
+    for vname, veh in fleet.items():
+        bar.set_postfix_str(f"{name}: {vname}")
+        members = [pr for pr in profiles for _ in v]
+        with _lift_off_recorded():
+            batch = batch_crossings(bridge, veh, members, np.tile(v, len(profiles)),
+                                    bridge_start=bridge_start, until=until, dt=run.dt,
+                                    static=run.static, window=run.window, sense=run.sense,
+                                    start=run.start)
+        # after the batch, whose size check refuses an impossible model (100,000
+        # modes) at once: the static references would first take half a minute
+        statics = tuple(np.array([static_reference(bridge, veh, kind, x) for x in points])
+                        for kind in ("model", "beam"))
+        for k, label in enumerate(labels):
+            part = {key: np.asarray(val)[k * v.size:(k + 1) * v.size]
+                    for key, val in batch.items() if key != "final_state"}
+            got = _rows(part, name, vname, v, statics, run.static, points,
+                        remedy=None if k == 0 else label)
+            (rows if k == 0 else rem_rows).extend(got)
+            where = f"{name}, {label}" if name_lift_offs else label
+            lifted += [(where, vname, rw["speed_mph"]) for rw in got if rw["lift_off"]]
+        bar.update()
+    track = TrackAssessment(
+        name=name, profile=p, stretch=stretch, iri=r, sections=sections,
+        continuous_iri=ci, straightedge=se, iso_fit=fit, iso_fit_error=fit_err,
+        spectrum=spectrum, critical=crit, remedies=rems, crossing_end=x_end,
+        offset=bridge_start, vehicle_start=x0)
+    return track, rows, rem_rows, lifted
+
+
 def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 100 * ft,
            static: str = "model", window=None, sense: str = "down",
            segment_length: float = 0.1 * mile,
@@ -1025,8 +1154,6 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
     >>> bool(a.worst["daf"] > 1.0), a.exceeds_aashto == (a.worst["im"] > 0.33)
     (True, True)
     """
-    from tqdm.auto import tqdm
-
     tracks = _as_tracks(profile)
     if not isinstance(bridge, Bridge):
         raise TypeError(f"bridge must be a vbictl Bridge, got {type(bridge).__name__}")
@@ -1067,81 +1194,22 @@ def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 1
                 "machine": {"wheelbase": machine.wheelbase,
                             "depth_per_pass": machine.depth_per_pass,
                             "max_depth": machine.max_depth}}
-    points = np.asarray(bridge.output_points, dtype=float)
+    run = _Run(bridge=bridge, fleet=fleet, speeds=v, bridge_start=bridge_start,
+               vehicle_start=vehicle_start, static=static, window=window, sense=sense,
+               segment_length=segment_length, continuous_iri_base=continuous_iri_base,
+               straightedges=straightedges, stopband_margin=stopband_margin,
+               remedies=remedies, bridge_grinding=bridge_grinding, target=target,
+               machine=machine, start=start, dt=dt)
     steps = len(tracks) * (len(fleet) + (1 if remedies else 0) + 1)
-    bar = tqdm(total=steps, desc="assess", disable=(not show_progress) if show_progress
-               is not None else None, leave=False)
     results, rows, rem_rows, lifted = [], [], [], []
-    offsets = {name: np.asarray(veh.axle_offsets, float) for name, veh in fleet.items()}
-    all_off = np.concatenate(list(offsets.values()))
-    try:
+    with _progress(steps, show_progress) as bar:
         for name, p in zip(names, tracks):
-            bar.set_postfix_str(f"{name}: roughness")
-            tol = 1e-9 * p.dx
-            x0 = p.start if vehicle_start is None else check.real("vehicle_start", vehicle_start)
-            if not p.start - tol <= x0 < p.end - p.dx + tol:
-                raise ValueError(f"vehicle_start must be a station of track {name!r}, from "
-                                 f"{p.start:g} to {p.end - p.dx:g} m, got {x0:g}")
-            # the vehicle starts at the first sample at or after vehicle_start
-            driven = p if x0 <= p.start + tol else p.slice(x0, p.end)
-            x0 = driven.start
-            q = Profile(driven.elevation, p.dx, 0.0, name=name, metadata=p.metadata)
-            x_end, until = _crossing_end(q, bridge, all_off, bridge_start, notes)
-            stretch = _stretch(q, x_end - float(np.min(all_off)))
-            r = iri(p, segment_length=segment_length)
-            sections = _sections(p, x0, bridge_start, bridge.length)
-            ci = continuous_iri(p, continuous_iri_base)
-            se = [check_straightedge(p, L, t) for L, t in straightedges]
-            spectrum = profile_psd(p)
-            try:
-                fit, fit_err = fit_iso8608(p), None
-            except ValueError as exc:
-                fit, fit_err = None, str(exc)
-            crit = _critical(spectrum, bridge, v, stopband_margin)
-            bar.update()
-            rems = []
-            if remedies:
-                bar.set_postfix_str(f"{name}: remedies")
-                rems = _remedies(stretch, straightedges, crit, bridge=bridge, fleet=fleet,
-                                 speeds=v, bridge_start=bridge_start, until=until,
-                                 static=static, window=window, dt=dt, machine=machine,
-                                 target=target, bridge_grinding=bridge_grinding, notes=notes,
-                                 start=start, sense=sense)
-                bar.update()
-            profiles = [stretch] + [rm.profile for rm in rems]
-            for vname, veh in fleet.items():
-                bar.set_postfix_str(f"{name}: {vname}")
-                members = [pr for pr in profiles for _ in v]
-                with warnings.catch_warnings(record=True) as caught:
-                    warnings.simplefilter("always", LiftOffWarning)
-                    batch = batch_crossings(bridge, veh, members, np.tile(v, len(profiles)),
-                                            bridge_start=bridge_start, until=until, dt=dt,
-                                            static=static, window=window, sense=sense,
-                                            start=start)
-                # after the batch, whose size check refuses an impossible model (100,000
-                # modes) at once: the static references would first take half a minute
-                statics = tuple(np.array([static_reference(bridge, veh, kind, x) for x in points])
-                                for kind in ("model", "beam"))
-                for wmsg in caught:  # anything but lift-off goes on to the caller
-                    if not issubclass(wmsg.category, LiftOffWarning):
-                        warnings.warn_explicit(wmsg.message, wmsg.category, wmsg.filename,
-                                               wmsg.lineno)
-                for k, label in enumerate(["as measured"] + [rm.name for rm in rems]):
-                    part = {key: np.asarray(val)[k * v.size:(k + 1) * v.size]
-                            for key, val in batch.items() if key != "final_state"}
-                    got = _rows(part, name, vname, v, statics, static, points,
-                                remedy=None if k == 0 else label)
-                    (rows if k == 0 else rem_rows).extend(got)
-                    where = label if len(tracks) == 1 else f"{name}, {label}"
-                    lifted += [(where, vname, rw["speed_mph"]) for rw in got if rw["lift_off"]]
-                bar.update()
-            results.append(TrackAssessment(
-                name=name, profile=p, stretch=stretch, iri=r, sections=sections,
-                continuous_iri=ci, straightedge=se, iso_fit=fit, iso_fit_error=fit_err,
-                spectrum=spectrum, critical=crit, remedies=rems, crossing_end=x_end,
-                offset=bridge_start, vehicle_start=x0))
-    finally:
-        bar.close()
+            track, got, got_rem, got_lifted = _assess_track(
+                name, p, run, notes, bar, name_lift_offs=len(tracks) > 1)
+            results.append(track)
+            rows += got
+            rem_rows += got_rem
+            lifted += got_lifted
     import pandas as pd
 
     if lifted:
