@@ -74,3 +74,41 @@ def test_star_import_gives_the_whole_namespace():
     exec("from vbictl import *", scope)  # noqa: S102
     assert set(vb.__all__) <= set(scope)
     assert json.dumps(sorted(vb.__all__))  # names, not objects
+
+
+def _public_signatures():
+    """``(qualified name, signature)`` of every public function in ``vbictl.__all__`` and of
+    the public methods (``__init__`` included) its classes define themselves."""
+    import inspect
+
+    for name in vb.__all__:
+        obj = getattr(vb, name)
+        if inspect.isfunction(obj):
+            yield name, inspect.signature(obj)
+        elif inspect.isclass(obj) and obj.__module__.startswith("vbictl"):
+            for attr, member in vars(obj).items():
+                if attr.startswith("_") and attr != "__init__":
+                    continue
+                if isinstance(member, (classmethod, staticmethod)):
+                    member = member.__func__
+                if inspect.isfunction(member):
+                    yield f"{name}.{attr}", inspect.signature(member)
+
+
+def test_every_public_parameter_is_annotated():
+    # Exceptions, by kind: ``self``/``cls``, and ``*args``/``**kwargs``, which pass their
+    # values through unread (to python-control, matplotlib or the crossing a study runs).
+    import inspect
+
+    passed_through = (inspect.Parameter.VAR_POSITIONAL, inspect.Parameter.VAR_KEYWORD)
+    total, missing = 0, []
+    for name, sig in _public_signatures():
+        for p in sig.parameters.values():
+            if p.name in ("self", "cls") or p.kind in passed_through:
+                continue
+            total += 1
+            if p.annotation is inspect.Parameter.empty:
+                missing.append(f"{name}({p.name})")
+    assert total > 500  # the walk found the API
+    assert not missing, (f"{len(missing)} of {total} public parameters have no annotation: "
+                         + ", ".join(missing))

@@ -51,6 +51,7 @@ import warnings
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
@@ -76,6 +77,12 @@ from .simulate import LiftOffWarning, batch_crossings
 from .units import ft, inch, mile, mph, parse_quantity, slinch
 from .units import g as _g
 from .vehicles import GoldenCar, SprungMass, Vehicle
+
+if TYPE_CHECKING:
+    import os
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "AASHTO_IM",
@@ -471,7 +478,7 @@ class Assessment:
         table["passes"] = table["passes"].astype("Int64")
         return table
 
-    def recommendation(self, track=None) -> dict:
+    def recommendation(self, track: int | str | None = None) -> dict:
         """The recommended remedy of a track (default the first): a remedy-table row as a
         dict with ``"verdict"``: ``"none needed"`` (the profile as measured meets the
         target), ``"meets target"`` or ``"closest"`` (no remedy meets it)."""
@@ -660,7 +667,7 @@ class Assessment:
         out += [f"- {line}" for line in self.conclusion()]
         return "\n".join(out).replace("\n\n\n", "\n\n")
 
-    def write_report(self, out, **kwargs):
+    def write_report(self, out: str | os.PathLike, **kwargs):
         """Write the report folder (see :func:`vbictl.plotting.write_assessment_report`)."""
         from .plotting import write_assessment_report
 
@@ -1070,15 +1077,17 @@ def _assess_track(name: str, p: Profile, run: _Run, notes: list, bar, *,
     return track, rows, rem_rows, lifted
 
 
-def assess(profile, bridge: Bridge, vehicles, speeds, *, bridge_start: float = 100 * ft,
-           static: str = "model", window=None, sense: str = "down",
-           segment_length: float = 0.1 * mile,
-           continuous_iri_base: float = 25 * ft, straightedges=DEFAULT_STRAIGHTEDGES,
+def assess(profile: Profile | Sequence[Profile], bridge: Bridge,
+           vehicles: Vehicle | Sequence[Vehicle] | dict[str, Vehicle], speeds: ArrayLike, *,
+           bridge_start: float = 100 * ft, static: str = "model",
+           window: None | str | tuple[float, float] = None, sense: str = "down",
+           segment_length: float = 0.1 * mile, continuous_iri_base: float = 25 * ft,
+           straightedges: Sequence[tuple[float, float]] = DEFAULT_STRAIGHTEDGES,
            stopband_margin: float = STOPBAND_MARGIN, remedies: bool = True,
            bridge_grinding: bool = True, target: float = 1.0 + AASHTO_IM,
-           machine: GrindingMachine | None = None,
-           vehicle_start: float | None = None, start="slope", dt: float | None = None,
-           show_progress: bool | None = False) -> Assessment:
+           machine: GrindingMachine | None = None, vehicle_start: float | None = None,
+           start: Literal["slope", "rest", "equilibrium"] | ArrayLike = "slope",
+           dt: float | None = None, show_progress: bool | None = False) -> Assessment:
     """Assess a measured profile on and before a bridge (module docstring).
 
     Parameters

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import functools
 import warnings
+from typing import TYPE_CHECKING, Literal
 
 import control as ct
 import numpy as np
@@ -19,6 +20,11 @@ import scipy.linalg
 
 from . import _validation as check
 from ._lti import LTIModel, indexed
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike
 
 __all__ = ["Bridge", "ContinuousBeam", "LumpedBridge", "SimplySupportedBeam",
            "beam_from_midspan_stiffness"]
@@ -128,12 +134,12 @@ class Bridge(LTIModel):
         """Default output stations along the span (m): midspan."""
         return np.array([self.length / 2])
 
-    def mode_shapes(self, s) -> np.ndarray:  # pragma: no cover - abstract
+    def mode_shapes(self, s: ArrayLike) -> np.ndarray:  # pragma: no cover - abstract
         """Mode shapes ``phi_j`` at span coordinate(s) ``s``: shape ``np.shape(s) + (n_modes,)``,
         zero off the span."""
         raise NotImplementedError
 
-    def mode_slopes(self, s) -> np.ndarray:  # pragma: no cover - abstract
+    def mode_slopes(self, s: ArrayLike) -> np.ndarray:  # pragma: no cover - abstract
         """Mode-shape slopes ``d phi_j / ds`` at ``s``, zero off the span."""
         raise NotImplementedError
 
@@ -143,7 +149,7 @@ class Bridge(LTIModel):
     # the loaded path (ModalBridge's named response points) overrides these three, and
     # every consumer (engine tables, python-control systems, static references) goes
     # through them.
-    def check_output_points(self, points=None) -> np.ndarray:
+    def check_output_points(self, points: ArrayLike | None = None) -> np.ndarray:
         """``points`` (default :attr:`output_points`) checked: a 1-D array of span stations
         (m) on the span.
 
@@ -169,7 +175,7 @@ class Bridge(LTIModel):
                              f"got {pts.tolist()}")
         return pts
 
-    def output_shapes(self, points) -> np.ndarray:
+    def output_shapes(self, points: ArrayLike) -> np.ndarray:
         """Mode-shape values at output points: shape ``np.shape(points) + (n_modes,)``.
 
         The deflection there is ``w = output_shapes(points) @ q``. For a line bridge
@@ -191,7 +197,7 @@ class Bridge(LTIModel):
         """
         return self.mode_shapes(np.asarray(points, dtype=float))
 
-    def output_station(self, point) -> float | None:
+    def output_station(self, point: float | int | str) -> float | None:
         """The span station of an output point, where a single load's influence on it
         peaks (the static reference puts each axle there); ``None`` if it has none.
 
@@ -226,7 +232,7 @@ class Bridge(LTIModel):
                         + indexed("deflection", pts.size)),
             "states": [f"eta[{j}]" for j in idx] + [f"eta_dot[{j}]" for j in idx]}
 
-    def influence(self, load_at, at, static: str = "model") -> np.ndarray:
+    def influence(self, load_at: ArrayLike, at: ArrayLike, static: str = "model") -> np.ndarray:
         """Static downward deflection at ``at`` per unit downward load at ``load_at`` (m/N).
 
         ``static="model"`` uses the modal model itself (``sum_j phi_j phi_j / K_j``),
@@ -252,7 +258,8 @@ class Bridge(LTIModel):
             args.update(damping_ratio=0.0, rayleigh=self._rayleigh_spec)
         return args
 
-    def static_deflection(self, load, load_at=None, at=None, static: str = "model"):
+    def static_deflection(self, load: float | ArrayLike, load_at: ArrayLike | None = None,
+                          at: ArrayLike | None = None, static: str = "model"):
         """Static downward deflection (m) at ``at`` under a downward point ``load`` (N) at
         ``load_at``.
 
@@ -326,8 +333,9 @@ class SimplySupportedBeam(Bridge):
     [0.02, 0.0125, 0.02]
     """
 
-    def __init__(self, length, EI, mass_per_length, damping_ratio=0.0, n_modes=1, *,
-                 rayleigh=None, name=None):
+    def __init__(self, length: float, EI: float, mass_per_length: float,
+                 damping_ratio: float | Sequence[float] = 0.0, n_modes: int = 1, *,
+                 rayleigh: tuple[float, float, float] | None = None, name: str | None = None):
         self.length = check.positive("length", length)
         self.EI = check.positive("EI", EI)
         self.mass_per_length = check.positive("mass_per_length", mass_per_length)
@@ -352,8 +360,10 @@ class SimplySupportedBeam(Bridge):
                 f"damping_ratio={self.damping_ratio.tolist()}, n_modes={self.n_modes})")
 
     @classmethod
-    def from_frequency(cls, length, frequency, mass=None, mass_per_length=None,
-                       damping_ratio=0.0, n_modes=1, **system) -> SimplySupportedBeam:
+    def from_frequency(cls, length: float, frequency: float, mass: float | None = None,
+                       mass_per_length: float | None = None,
+                       damping_ratio: float | Sequence[float] = 0.0, n_modes: int = 1, **system
+                       ) -> SimplySupportedBeam:
         """A beam with first frequency ``frequency`` (Hz) and a total or distributed mass.
 
         ``EI = mbar (2 pi f L^2 / pi^2)^2``. Give exactly one of ``mass`` (kg)
@@ -376,9 +386,11 @@ class SimplySupportedBeam(Bridge):
         return cls(length, EI, mbar, damping_ratio=damping_ratio, n_modes=n_modes, **system)
 
     @classmethod
-    def from_midspan_stiffness(cls, length, frequency, stiffness, calibration="beam",
-                               stiffness_factor=1.0, damping_ratio=0.0, n_modes=1, **system
-                               ) -> SimplySupportedBeam:
+    def from_midspan_stiffness(cls, length: float, frequency: float, stiffness: float,
+                               calibration: Literal["beam", "mode"] = "beam",
+                               stiffness_factor: float = 1.0,
+                               damping_ratio: float | Sequence[float] = 0.0, n_modes: int = 1,
+                               **system) -> SimplySupportedBeam:
         """The equivalent beam of a measured bridge: midspan point stiffness and first frequency.
 
         This is the study notes' ``bridge2beam``. With ``k' = stiffness_factor * stiffness``:
@@ -416,13 +428,13 @@ class SimplySupportedBeam(Bridge):
                                                stiffness_factor)
         return cls(length, EI, mbar, damping_ratio=damping_ratio, n_modes=n_modes, **system)
 
-    def mode_shapes(self, s) -> np.ndarray:
+    def mode_shapes(self, s: ArrayLike) -> np.ndarray:
         s = np.asarray(s, dtype=float)[..., None]
         j = np.arange(1, self.n_modes + 1)
         on = (s >= 0) & (s <= self.length)
         return np.where(on, np.sin(j * np.pi * s / self.length), 0.0)
 
-    def mode_slopes(self, s) -> np.ndarray:
+    def mode_slopes(self, s: ArrayLike) -> np.ndarray:
         s = np.asarray(s, dtype=float)[..., None]
         j = np.arange(1, self.n_modes + 1)
         on = (s >= 0) & (s <= self.length)
@@ -486,7 +498,8 @@ class LumpedBridge(Bridge):
     3.1831
     """
 
-    def __init__(self, mass, stiffness, length, damping_ratio=0.0, *, name=None):
+    def __init__(self, mass: float, stiffness: float, length: float, damping_ratio: float = 0.0, *,
+                 name: str | None = None):
         self.mass = check.positive("mass", mass)
         self.stiffness = check.positive("stiffness", stiffness)
         self.length = check.positive("length", length)
@@ -499,11 +512,11 @@ class LumpedBridge(Bridge):
         return (f"LumpedBridge(mass={self.mass:.6g}, stiffness={self.stiffness:.6g}, "
                 f"length={self.length:.6g}, damping_ratio={float(self.damping_ratio[0])})")
 
-    def mode_shapes(self, s) -> np.ndarray:
+    def mode_shapes(self, s: ArrayLike) -> np.ndarray:
         s = np.asarray(s, dtype=float)[..., None]
         return np.where((s >= 0) & (s <= self.length), 1.0, 0.0)
 
-    def mode_slopes(self, s) -> np.ndarray:
+    def mode_slopes(self, s: ArrayLike) -> np.ndarray:
         return np.zeros(np.shape(s) + (1,))
 
     def _beam_influence(self, load_at, at):
@@ -726,8 +739,12 @@ class ContinuousBeam(Bridge):
     [15.0, 45.0]
     """
 
-    def __init__(self, span_lengths, EI, mass_per_length, supports="pinned", damping_ratio=0.0,
-                 n_modes=None, elements_per_span=32, rayleigh=None, *, name=None):
+    def __init__(self, span_lengths: Sequence[float], EI: float | Sequence[float],
+                 mass_per_length: float | Sequence[float],
+                 supports: Literal["pinned", "fixed"] | tuple[str, str] = "pinned",
+                 damping_ratio: float | Sequence[float] = 0.0, n_modes: int | None = None,
+                 elements_per_span: int = 32, rayleigh: tuple[float, float, float] | None = None, *,
+                 name: str | None = None):
         spans = check.finite_array("span_lengths", span_lengths, min_size=1)
         if spans.ndim != 1:
             raise ValueError(f"span_lengths must be 1-dimensional, got shape {spans.shape}")
@@ -755,10 +772,14 @@ class ContinuousBeam(Bridge):
         self._finish(name)
 
     @classmethod
-    def from_midspan_stiffness(cls, span_lengths, frequency, stiffness, calibration="beam",
-                               stiffness_factor=1.0, span=None, supports="pinned",
-                               damping_ratio=0.0, n_modes=None, elements_per_span=32,
-                               rayleigh=None) -> ContinuousBeam:
+    def from_midspan_stiffness(cls, span_lengths: Sequence[float], frequency: float,
+                               stiffness: float, calibration: Literal["beam", "mode"] = "beam",
+                               stiffness_factor: float = 1.0, span: int | None = None,
+                               supports: Literal["pinned", "fixed"] | tuple[str, str] = "pinned",
+                               damping_ratio: float | Sequence[float] = 0.0,
+                               n_modes: int | None = None, elements_per_span: int = 32,
+                               rayleigh: tuple[float, float, float] | None = None
+                               ) -> ContinuousBeam:
         """The equivalent uniform continuous beam of a measured multi-span bridge.
 
         The multi-span form of the notes' ``bridge2beam`` (DESIGN.md 2): a
@@ -867,10 +888,10 @@ class ContinuousBeam(Bridge):
         """Total mass (kg)."""
         return float(np.sum(self.mass_per_length * self.span_lengths))
 
-    def mode_shapes(self, s) -> np.ndarray:
+    def mode_shapes(self, s: ArrayLike) -> np.ndarray:
         return self._interpolate(s, self._w, self._theta, deriv=False)
 
-    def mode_slopes(self, s) -> np.ndarray:
+    def mode_slopes(self, s: ArrayLike) -> np.ndarray:
         return self._interpolate(s, self._w, self._theta, deriv=True)
 
     def _beam_influence(self, load_at, at):

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import pandas as pd
@@ -27,6 +28,15 @@ from . import _validation as check
 from .bridges import Bridge, ContinuousBeam, LumpedBridge, SimplySupportedBeam
 from .metrics import _window_mask, static_reference
 from .simulate import CrossingResponse, _LiftOffLog, crossing_response, default_time_step
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike
+
+    from .profiles import Profile
+    from .simulate import CrossingResponse
+    from .vehicles import Vehicle
 
 __all__ = ["CASE_KEYS", "PARAMETERS", "CalibrationResult", "CalibrationWarning", "calibrate",
            "scale_bridge"]
@@ -230,12 +240,16 @@ def _split(cases, test, seed):
     return sorted(order[k:].tolist()), sorted(order[:k].tolist())
 
 
-def calibrate(bridge: Bridge, vehicle=None, profile=None, speed: float | None = None,
-              reference=None, parameters=("stiffness_factor",), *, cases=None, test=None,
-              seed=None, bounds=None, hold: str = "frequency", static: str = "model",
-              fixed_static: bool = False, window=None, point: int = 0, sense: str = "down",
-              bridge_start: float = 0.0, until="exit", dt: float | None = None,
-              scan_points: int = 9, xtol: float = 1e-8,
+def calibrate(bridge: Bridge, vehicle: Vehicle | None = None, profile: Profile | None = None,
+              speed: float | None = None,
+              reference: CrossingResponse | tuple[ArrayLike, ArrayLike] | float | None = None,
+              parameters: Sequence[str] = ("stiffness_factor",), *,
+              cases: Sequence[dict] | None = None, test: float | Sequence[dict] | None = None,
+              seed: int | None = None, bounds: dict[str, tuple[float, float]] | None = None,
+              hold: str = "frequency", static: str = "model", fixed_static: bool = False,
+              window: None | str | tuple[float, float] = None, point: int = 0, sense: str = "down",
+              bridge_start: float = 0.0, until: Literal["exit", "profile_end"] | float = "exit",
+              dt: float | None = None, scan_points: int = 9, xtol: float = 1e-8,
               min_sensitivity: float = 0.2) -> CalibrationResult:
     """Fit equivalent-beam factors so the crossings match references.
 

@@ -27,6 +27,8 @@ except for groups of vehicles at different speeds.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import control as ct
 import numpy as np
 
@@ -35,11 +37,18 @@ from ._crossing import check_models, contact_kinematics
 from ._lti import indexed as _indexed
 from .vehicles import PAIR_INPUTS
 
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .bridges import Bridge
+    from .vehicles import Vehicle
+
 __all__ = ["interconnect"]
 
 
-def interconnect(bridge, vehicle, speed, bridge_start=0.0, output_points=None,
-                 name="vbi") -> ct.InterconnectedSystem:
+def interconnect(bridge: Bridge, vehicle: Vehicle, speed: float, bridge_start: float = 0.0,
+                 output_points: ArrayLike | None = None,
+                 name: str = "vbi") -> ct.InterconnectedSystem:
     """The coupled vehicle-bridge system, time-varying, as a python-control system.
 
     Parameters

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Literal, NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -32,6 +32,15 @@ from .bridges import Bridge
 from .metrics import _sensed_peak, _window_mask
 from .simulate import CrossingResponse, _LiftOffLog, crossing_response, default_time_step
 from .vehicles import Vehicle, VehicleGroup, _vehicle_list
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .profiles import Profile
+
+    # annotations only: a road (none, a Profile or samples) and a window of the span
+    RoadProfile = None | Profile | tuple[ArrayLike, ArrayLike]
+    Window = None | str | tuple[float, float]
 
 __all__ = [
     "DecoupledResponse",
@@ -105,9 +114,11 @@ def _modal_foh(bridge: Bridge, h: np.ndarray):
     return E[..., :2, :2], E[..., :2, 2], E[..., :2, 3]
 
 
-def moving_load_response(bridge: Bridge, time, forces, speed: float, *, axle_offsets=(0.0,),
-                         bridge_start: float = 0.0, initial_state=None, output_points=None,
-                         substeps: int = 4, forces_left=None) -> MovingLoadResponse:
+def moving_load_response(bridge: Bridge, time: ArrayLike, forces: ArrayLike, speed: float, *,
+                         axle_offsets: ArrayLike = (0.0,), bridge_start: float = 0.0,
+                         initial_state: ArrayLike | None = None,
+                         output_points: ArrayLike | None = None, substeps: int = 4,
+                         forces_left: ArrayLike | None = None) -> MovingLoadResponse:
     """The bridge alone under downward loads of given, time-varying magnitude moving at ``speed``.
 
     The loads ride with the vehicle's axles: axle ``i`` is at span coordinate
@@ -333,8 +344,8 @@ class DecoupledResponse:
 
         return decoupled_plot(self, *args, **kwargs)
 
-    def comparison(self, static="model", window=None, point: int = 0, *,
-                   sense: str = "down") -> pd.DataFrame:
+    def comparison(self, static: Literal["model", "beam"] | float = "model", window: Window = None,
+                   point: int = 0, *, sense: str = "down") -> pd.DataFrame:
         """The notes' table: bridge response to each contact force against the full model.
 
         Parameters
@@ -375,10 +386,15 @@ class DecoupledResponse:
         return df
 
 
-def decoupled_response(bridge: Bridge, vehicle: Vehicle, profile=None, speed: float | None = None,
-                       *, bridge_start: float = 0.0, duration: float | None = None, until="exit",
-                       dt: float | None = None, start="slope", initial_state=None,
-                       output_points=None, substeps: int = 4) -> DecoupledResponse:
+def decoupled_response(bridge: Bridge, vehicle: Vehicle, profile: RoadProfile = None,
+                       speed: float | None = None, *, bridge_start: float = 0.0,
+                       duration: float | None = None,
+                       until: Literal["exit", "profile_end"] | float = "exit",
+                       dt: float | None = None,
+                       start: Literal["slope", "rest", "equilibrium"] | ArrayLike = "slope",
+                       initial_state: ArrayLike | None = None,
+                       output_points: ArrayLike | None = None, substeps: int = 4
+                       ) -> DecoupledResponse:
     """The decoupled method: the vehicle on the rigid road, its contact force on the bridge alone.
 
     Three runs on one time grid (study notes, "Contact force without bridge
@@ -499,7 +515,8 @@ class SequenceResponse:
         Free-vibration time (s) between each event's end and the next start.
     """
 
-    def __init__(self, crossings, start_times, gaps):
+    def __init__(self, crossings: list[CrossingResponse], start_times: np.ndarray,
+                 gaps: np.ndarray):
         self.crossings = list(crossings)
         self.start_times = np.asarray(start_times, float)
         self.gaps = np.asarray(gaps, float)
@@ -522,7 +539,8 @@ class SequenceResponse:
         """The bridge state when the last event ends."""
         return self.crossings[-1].final_bridge_state
 
-    def daf(self, static="model", window=None, point=0, *, sense: str = "down") -> np.ndarray:
+    def daf(self, static: Literal["model", "beam"] | float = "model", window: Window = None,
+            point: int | Literal["all", "max"] = 0, *, sense: str = "down") -> np.ndarray:
         """Each event's DAF (see :meth:`CrossingResponse.daf`)."""
         return np.array([c.daf(static, window, point, sense=sense) for c in self.crossings])
 
@@ -532,8 +550,8 @@ class SequenceResponse:
 
         return sequence_plot(self, *args, **kwargs)
 
-    def summary(self, static="model", window=None, point: int = 0, *,
-                sense: str = "down") -> pd.DataFrame:
+    def summary(self, static: Literal["model", "beam"] | float = "model", window: Window = None,
+                point: int = 0, *, sense: str = "down") -> pd.DataFrame:
         """One row per event: vehicle, speed, start time, initial bridge deflection
         (at the output point), maximum deflection and DAF (``static``, ``window``,
         ``point`` and ``sense`` as in :meth:`CrossingResponse.daf`)."""
@@ -550,10 +568,14 @@ class SequenceResponse:
         return df
 
 
-def event_sequence(bridge: Bridge, vehicles: Sequence[Vehicle], profile=None, speeds=None, *,
-                   gaps=0.0, bridge_start: float = 0.0, dt: float | None = None,
-                   start="slope", initial_state=None, output_points=None,
-                   until="exit") -> SequenceResponse:
+def event_sequence(bridge: Bridge, vehicles: Sequence[Vehicle],
+                   profile: RoadProfile | Sequence[RoadProfile] = None,
+                   speeds: float | Sequence[float] | None = None, *,
+                   gaps: float | Sequence[float] = 0.0, bridge_start: float = 0.0,
+                   dt: float | None = None,
+                   start: Literal["slope", "rest", "equilibrium"] | ArrayLike = "slope",
+                   initial_state: ArrayLike | None = None, output_points: ArrayLike | None = None,
+                   until: Literal["exit", "profile_end"] | float = "exit") -> SequenceResponse:
     """Vehicles crossing one after another, each from the bridge state the previous left.
 
     Event ``k`` is a full :func:`~vbictl.crossing_response` of ``vehicles[k]``
@@ -642,8 +664,9 @@ def event_sequence(bridge: Bridge, vehicles: Sequence[Vehicle], profile=None, sp
 
 
 # --------------------------------------------------------------------------- traffic
-def platoon_response(bridge: Bridge, vehicles: Sequence[Vehicle], spacings, profile=None,
-                     speed: float | None = None, **crossing) -> CrossingResponse:
+def platoon_response(bridge: Bridge, vehicles: Sequence[Vehicle], spacings: float | Sequence[float],
+                     profile: RoadProfile = None, speed: float | None = None, **crossing
+                     ) -> CrossingResponse:
     """Several vehicles on the bridge at once, at fixed spacings and one speed.
 
     The vehicles form one :class:`~vbictl.VehicleGroup`: each keeps its own
@@ -705,10 +728,12 @@ class Traffic(NamedTuple):
     """Which row of the vehicle table each member is."""
 
 
-def random_traffic(vehicles, *, speed: float, arrival_rate: float | None = None,
-                   headways=None, count: int | None = None, duration: float | None = None,
-                   min_headway: float = 0.0, probabilities=None, speeds=None,
-                   seed=None) -> Traffic:
+def random_traffic(vehicles: Sequence[Vehicle] | pd.DataFrame, *, speed: float,
+                   arrival_rate: float | None = None, headways: ArrayLike | None = None,
+                   count: int | None = None, duration: float | None = None,
+                   min_headway: float = 0.0, probabilities: ArrayLike | None = None,
+                   speeds: ArrayLike | None = None, seed: int | np.random.Generator | None = None
+                   ) -> Traffic:
     """A random stream of vehicles from a table, as one group.
 
     Vehicles are drawn from the table (with ``probabilities``, uniform by

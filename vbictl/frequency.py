@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
+from typing import TYPE_CHECKING, Literal
 
 import control as ct
 import numpy as np
@@ -48,6 +49,18 @@ from .profiles import ISO8608_BAND
 from .profiles.iso8608 import iso8608_gd0, iso8608_psd
 from .units import kmh, parse_quantity
 from .vehicles import GoldenCar
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
+    from numpy.typing import ArrayLike
+
+    from .bridges import Bridge
+    from .profiles import ISO8608Fit, ProfileSpectrum
+    from .vehicles import Vehicle
+
+    # a road's elevation PSD, every form the PSD tools take (annotations only)
+    PSDLike = Callable | str | ProfileSpectrum | ISO8608Fit | tuple[ArrayLike, ArrayLike]
 
 __all__ = [
     "ResponsePSD",
@@ -80,7 +93,7 @@ def _result(value: np.ndarray):
     return float(value) if np.ndim(value) == 0 else value
 
 
-def forcing_frequency(speed, wavelength):
+def forcing_frequency(speed: ArrayLike, wavelength: ArrayLike):
     """Temporal frequency (Hz) at which a wavelength forces a vehicle moving at a speed.
 
     ``f = v / lambda``; broadcasts ``speed`` against ``wavelength``.
@@ -112,7 +125,7 @@ def forcing_frequency(speed, wavelength):
     return _result(v / lam)
 
 
-def critical_wavelength(frequency, speed):
+def critical_wavelength(frequency: ArrayLike, speed: ArrayLike):
     """Wavelength (m) whose forcing frequency at ``speed`` equals ``frequency``: ``v / f``.
 
     Parameters
@@ -141,7 +154,7 @@ def critical_wavelength(frequency, speed):
     return _result(v / f)
 
 
-def critical_speed(frequency, wavelength):
+def critical_speed(frequency: ArrayLike, wavelength: ArrayLike):
     """Speed (m/s) at which ``wavelength`` forces at ``frequency``: ``v = f lambda``.
 
     Parameters
@@ -195,7 +208,7 @@ def _speed_label(v_si: float, speed_unit: str) -> str:
     return f"{_display(v_si / _unit_factor('speed_unit', speed_unit)):g} {speed_unit}"
 
 
-def forcing_table(wavelengths, speeds, *, wavelength_unit: str = "m",
+def forcing_table(wavelengths: ArrayLike, speeds: ArrayLike, *, wavelength_unit: str = "m",
                   speed_unit: str = "m/s") -> pd.DataFrame:
     """Forcing frequency of each wavelength at each speed, as a table.
 
@@ -238,8 +251,8 @@ def forcing_table(wavelengths, speeds, *, wavelength_unit: str = "m",
     return pd.DataFrame(data, index=index)
 
 
-def stopband_table(wavelengths, speeds, rel_width: float = 0.2, *, wavelength_unit: str = "m",
-                   speed_unit: str = "m/s",
+def stopband_table(wavelengths: ArrayLike, speeds: ArrayLike, rel_width: float = 0.2, *,
+                   wavelength_unit: str = "m", speed_unit: str = "m/s",
                    spatial_frequency_unit: str = "cycles/m") -> pd.DataFrame:
     """Stop bands of ``+-rel_width`` around each wavelength's forcing frequency.
 
@@ -356,7 +369,8 @@ class SpatialFrequencyResponse(ct.FrequencyResponseData):
     ([10.0, 2.0], [2.0, 10.0], [12.57, 62.83])
     """
 
-    def __init__(self, response, spatial_frequencies, speed, **kwargs):
+    def __init__(self, response: ct.FrequencyResponseData, spatial_frequencies: np.ndarray,
+                 speed: float, **kwargs):
         n = np.asarray(spatial_frequencies, dtype=float)
         super().__init__(response, 2 * np.pi * speed * n, **kwargs)
         self.spatial_frequencies = n
@@ -368,7 +382,7 @@ class SpatialFrequencyResponse(ct.FrequencyResponseData):
         """Temporal frequencies ``v n`` (Hz)."""
         return self.speed * self.spatial_frequencies
 
-    def plot(self, plot_type=None, *args, **kwargs):
+    def plot(self, plot_type: Literal["bode", "nyquist"] | None = None, *args, **kwargs):
         """python-control's plot of the response -- every ``FrequencyResponseData.plot``
         keyword, ``plot_type="nyquist"`` too -- with the wavelength on a top axis
         (``xaxis="wavelength"`` puts it at the bottom); see
@@ -499,10 +513,13 @@ def _combine_axles(resp, ins, n, axle_offsets):
     return np.sum(resp * delay[None], axis=1, keepdims=True), ["r"]
 
 
-def spatial_frequency_response(sys, spatial_frequencies=None, *, speed: float,
-                               inputs=None, outputs=None, wavelengths=None,
-                               axle_offsets=None,
-                               name: str | None = None) -> SpatialFrequencyResponse:
+def spatial_frequency_response(sys: ct.StateSpace | ct.TransferFunction,
+                               spatial_frequencies: ArrayLike | None = None, *, speed: float,
+                               inputs: str | int | Sequence[str | int] | None = None,
+                               outputs: str | int | Sequence[str | int] | None = None,
+                               wavelengths: ArrayLike | None = None,
+                               axle_offsets: ArrayLike | None = None, name: str | None = None
+                               ) -> SpatialFrequencyResponse:
     """Frequency response of a system driven by a road profile, against spatial frequency.
 
     The system is evaluated at ``omega = 2 pi v n``. An input ``x`` that has a rate partner
@@ -585,7 +602,7 @@ def _golden_car_deflection() -> ct.StateSpace:
                  outputs=["rectified_slope"], name="golden_car")
 
 
-def iri_gain(wavelength, *, moving_average: float = 0.0):
+def iri_gain(wavelength: ArrayLike, *, moving_average: float = 0.0):
     """The golden car's IRI response curve: rectified-slope gain per unit profile slope.
 
     For a sinusoidal profile of wavelength ``lambda`` the IRI's rectified-slope signal
@@ -645,8 +662,9 @@ def _contact_force_system(vehicle) -> ct.StateSpace:
                  name=vehicle.name)
 
 
-def vehicle_force_response(vehicle, speed: float, spatial_frequencies=None, *,
-                           wavelengths=None) -> SpatialFrequencyResponse:
+def vehicle_force_response(vehicle: Vehicle, speed: float,
+                           spatial_frequencies: ArrayLike | None = None, *,
+                           wavelengths: ArrayLike | None = None) -> SpatialFrequencyResponse:
     """Rigid-road contact force per unit profile elevation, against spatial frequency.
 
     Parameters
@@ -683,8 +701,8 @@ def vehicle_force_response(vehicle, speed: float, spatial_frequencies=None, *,
                                       wavelengths=wavelengths, name="contact_force")
 
 
-def bridge_receptance(bridge, position: float | None = None, omega=None, *,
-                      at: float | None = None) -> ct.FrequencyResponseData:
+def bridge_receptance(bridge: Bridge, position: float | None = None, omega: ArrayLike | None = None,
+                      *, at: float | None = None) -> ct.FrequencyResponseData:
     """Deflection per unit point force, from the bridge's modal model.
 
     A point force ``P`` (upward, N) at span coordinate ``position`` gives modal forces
@@ -767,7 +785,8 @@ class ResponsePSD:
     (0.0001, (4000, 3))
     """
 
-    def __init__(self, spatial_frequencies, speed, input_psd, psd, output_labels, input_label):
+    def __init__(self, spatial_frequencies: np.ndarray, speed: float, input_psd: np.ndarray,
+                 psd: np.ndarray, output_labels: list[str], input_label: str):
         self.spatial_frequencies = spatial_frequencies
         self.speed = speed
         self.frequencies = speed * spatial_frequencies
@@ -831,9 +850,13 @@ def _profile_psd_function(profile_psd, waviness: float) -> tuple[Callable, tuple
     return interp, (float(n_meas[0]), float(n_meas[-1]))
 
 
-def response_psd(sys, profile_psd, speed: float, *, inputs=None, outputs=None,
-                 spatial_frequencies=None, waviness: float = 2.0, axle_offsets=None,
-                 num: int = 4000) -> ResponsePSD:
+def response_psd(sys: ct.StateSpace | ct.TransferFunction,
+                 profile_psd: PSDLike, speed: float,
+                 *, inputs: str | int | Sequence[str | int] | None = None,
+                 outputs: str | int | Sequence[str | int] | None = None,
+                 spatial_frequencies: ArrayLike | tuple[float, float] | None = None,
+                 waviness: float = 2.0, axle_offsets: ArrayLike | None = None, num: int = 4000
+                 ) -> ResponsePSD:
     """Propagate a road-profile PSD through a linear system at a speed.
 
     With the profile's one-sided displacement PSD ``Gd(n)`` (m^3, per cycles/m), the
@@ -918,8 +941,10 @@ def response_psd(sys, profile_psd, speed: float, *, inputs=None, outputs=None,
     return ResponsePSD(n, v, g_f, psd, outs, ins[0])
 
 
-def rms_contact_force(vehicle, road_class, speed: float, *, waviness: float = 2.0,
-                      spatial_frequencies=None) -> float:
+def rms_contact_force(vehicle: Vehicle,
+                      road_class: PSDLike,
+                      speed: float, *, waviness: float = 2.0,
+                      spatial_frequencies: ArrayLike | tuple[float, float] | None = None) -> float:
     """RMS of the dynamic contact force (N) of a vehicle on a random rigid road.
 
     Parameters
@@ -972,9 +997,9 @@ def _linearized_at(bridge, vehicle, position, speed, bridge_start, name):
                         copy_names=True, name=name)
 
 
-def frozen_system(bridge, vehicle, position: float, *, speed: float | None = None,
-                  bridge_start: float = 0.0, convective: bool = True,
-                  name: str = "frozen") -> ct.StateSpace:
+def frozen_system(bridge: Bridge, vehicle: Vehicle, position: float, *, speed: float | None = None,
+                  bridge_start: float = 0.0, convective: bool = True, name: str = "frozen"
+                  ) -> ct.StateSpace:
     """The coupled vehicle-bridge system with the vehicle held at one span position.
 
     :func:`vbictl.interconnect` is time-varying only through the axle positions; holding
@@ -1061,8 +1086,9 @@ def _modes(poles) -> tuple[np.ndarray, np.ndarray]:
     return wn[order] / (2 * np.pi), -osc.real[order] / wn[order]
 
 
-def frequencies_along_span(bridge, vehicle, positions=None, *, speed: float | None = None,
-                           bridge_start: float = 0.0, convective: bool = True) -> pd.DataFrame:
+def frequencies_along_span(bridge: Bridge, vehicle: Vehicle, positions: ArrayLike | None = None, *,
+                           speed: float | None = None, bridge_start: float = 0.0,
+                           convective: bool = True) -> pd.DataFrame:
     """Coupled natural frequencies and damping ratios as the vehicle crosses.
 
     The poles of :func:`frozen_system` at each position, as python-control's

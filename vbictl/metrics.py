@@ -13,10 +13,16 @@ and runs nothing.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from . import _validation as check
 from ._crossing import axle_layout
+
+if TYPE_CHECKING:
+    from .bridges import Bridge
+    from .vehicles import Vehicle
 
 __all__ = ["AASHTO_DAF", "AASHTO_IM", "DAF_SENSES", "DAF_WINDOWS", "static_reference"]
 
@@ -106,7 +112,7 @@ def _nonzero_static(value, at, bridge):
     return value
 
 
-def static_reference(bridge, vehicle, static: str, at: float) -> float:
+def static_reference(bridge: Bridge, vehicle: Vehicle, static: str, at: float) -> float:
     """Largest static deflection magnitude (m) at span station ``at`` as the vehicle's
     axle loads move across, by the ``"model"`` or ``"beam"`` convention.
 

@@ -42,12 +42,19 @@ import csv
 import math
 import types
 from pathlib import Path
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import scipy.interpolate
 
 from . import _validation as check
 from .bridges import Bridge, _damping_ratios, _hermite_field, _rayleigh_damping
+
+if TYPE_CHECKING:
+    import os
+    from collections.abc import Mapping, Sequence
+
+    from numpy.typing import ArrayLike
 
 __all__ = ["ModalBridge"]
 
@@ -167,10 +174,15 @@ class ModalBridge(Bridge):
     True
     """
 
-    def __init__(self, frequencies, stations, shapes, slopes=None, modal_mass=None,
-                 damping_ratio=0.0, rayleigh=None, response_points=None,
-                 response_stations=None, static_influence=None, paths=None, path=0, *,
-                 name=None):
+    def __init__(self, frequencies: ArrayLike, stations: ArrayLike, shapes: ArrayLike,
+                 slopes: ArrayLike | None = None, modal_mass: ArrayLike | None = None,
+                 damping_ratio: float | ArrayLike = 0.0,
+                 rayleigh: tuple[float, float, float] | None = None,
+                 response_points: Mapping[str, ArrayLike] | None = None,
+                 response_stations: Mapping[str, float] | None = None,
+                 static_influence: Mapping[str, ArrayLike] | None = None,
+                 paths: Sequence[str] | None = None, path: int | str = 0, *,
+                 name: str | None = None):
         f = check.finite_array("frequencies", frequencies, ndim=1, min_size=1)
         for j, fj in enumerate(f):
             check.positive(f"frequencies[{j}] (Hz)", fj)
@@ -312,7 +324,7 @@ class ModalBridge(Bridge):
         """Name of the path this bridge is viewed on."""
         return self.paths[self.path]
 
-    def on_path(self, path) -> ModalBridge:
+    def on_path(self, path: int | str) -> ModalBridge:
         """The same bridge viewed on another path: its shapes load the modes.
 
         Parameters
@@ -338,11 +350,11 @@ class ModalBridge(Bridge):
         return self if index == self.path else self.replace(path=index)
 
     # -- the Bridge interface ---------------------------------------------------------------
-    def mode_shapes(self, s) -> np.ndarray:
+    def mode_shapes(self, s: ArrayLike) -> np.ndarray:
         return _hermite_field(self.stations, self._h, self.length, s, self.shapes[self.path],
                               self.slopes[self.path], deriv=False)
 
-    def mode_slopes(self, s) -> np.ndarray:
+    def mode_slopes(self, s: ArrayLike) -> np.ndarray:
         return _hermite_field(self.stations, self._h, self.length, s, self.shapes[self.path],
                               self.slopes[self.path], deriv=True)
 
@@ -366,7 +378,7 @@ class ModalBridge(Bridge):
                             f"(m), not a mix: {list(items)}")
         return kinds == {True}
 
-    def check_output_points(self, points=None) -> np.ndarray:
+    def check_output_points(self, points: ArrayLike | None = None) -> np.ndarray:
         """Output points checked: response point names, or span stations (m) of this path.
 
         Parameters
@@ -399,7 +411,7 @@ class ModalBridge(Bridge):
             self._known_point("output_points", str(key))
         return names
 
-    def output_shapes(self, points) -> np.ndarray:
+    def output_shapes(self, points: ArrayLike) -> np.ndarray:
         """Mode-shape values at output points (names or stations): ``shape + (n_modes,)``.
 
         Parameters
@@ -425,7 +437,7 @@ class ModalBridge(Bridge):
                        dtype=int)
         return self._response_shapes[idx].reshape(names.shape + (self.n_modes,))
 
-    def output_station(self, point) -> float | None:
+    def output_station(self, point: float | int | str) -> float | None:
         """Station of an output point: itself, or a response point's ``response_stations``
         entry (``None`` without one).
 
@@ -450,7 +462,7 @@ class ModalBridge(Bridge):
             return self.response_stations.get(key)
         return float(point)
 
-    def influence(self, load_at, at, static: str = "model") -> np.ndarray:
+    def influence(self, load_at: ArrayLike, at: ArrayLike, static: str = "model") -> np.ndarray:
         """Static downward deflection at output point(s) ``at`` per unit downward load at
         station(s) ``load_at`` of this path (m/N).
 
@@ -509,7 +521,7 @@ class ModalBridge(Bridge):
                 f"response_points={list(self._response_names)})")
 
     # -- modal tables -----------------------------------------------------------------------
-    def to_table(self, file) -> Path:
+    def to_table(self, file: str | os.PathLike) -> Path:
         """Write the modal table: ``.csv`` (text) or ``.npz`` (numpy), the same content.
 
         The CSV has one row per record and the columns ``kind, path, point, station_m``,
@@ -565,7 +577,8 @@ class ModalBridge(Bridge):
                                          if keys else np.zeros((0,) + self.shapes.shape[:2]))}
 
     @classmethod
-    def from_table(cls, file, *, path=0, name=None) -> ModalBridge:
+    def from_table(cls, file: str | os.PathLike, *, path: int | str = 0, name: str | None = None
+                   ) -> ModalBridge:
         """Read a modal table (CSV or NPZ) written by :meth:`to_table` or by hand.
 
         A minimal CSV has the columns ``kind``, ``station_m`` and ``mode_1`` ...
@@ -617,10 +630,15 @@ class ModalBridge(Bridge):
 
     # -- OpenSeesPy ---------------------------------------------------------------------------
     @classmethod
-    def from_opensees(cls, path_nodes, response_nodes=None, n_modes=10, *, vertical=None,
-                      length_unit=1.0, force_unit=1.0, damping_ratio=0.0, rayleigh=None,
-                      static=True, use_rotations=True, solver="-genBandArpack",
-                      path=0, name=None) -> ModalBridge:
+    def from_opensees(cls, path_nodes: Sequence[int] | Mapping[str, Sequence[int]],
+                      response_nodes: Mapping[str, int | tuple[int, ...]] | None = None,
+                      n_modes: int = 10, *,
+                      vertical: Literal["x", "y", "z", "-x", "-y", "-z"] | None = None,
+                      length_unit: float = 1.0, force_unit: float = 1.0,
+                      damping_ratio: float | ArrayLike = 0.0,
+                      rayleigh: tuple[float, float, float] | None = None, static: bool = True,
+                      use_rotations: bool = True, solver: str = "-genBandArpack",
+                      path: int | str = 0, name: str | None = None) -> ModalBridge:
         """The modes of the OpenSeesPy model in memory, along node paths (``vbictl[fe]``).
 
         Runs ``ops.eigen`` for the lowest ``n_modes`` modes and reads

@@ -37,6 +37,7 @@ from __future__ import annotations
 import time
 import warnings
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from scipy import sparse
@@ -59,6 +60,11 @@ from .profiles.grinding import (
 from .simulate import LiftOffWarning, crossing_response
 from .units import mph
 from .vehicles import Vehicle
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike
 
 __all__ = ["AASHTO_DAF", "AASHTO_IM", "BridgeGrindResult", "grind_for_bridge", "named_vehicles"]
 
@@ -345,11 +351,17 @@ class _BridgeRows:
         return blocks
 
 
-def grind_for_bridge(profile: Profile, bridge: Bridge, vehicles, speeds, *,
-                     bridge_start: float, target: float | None = None,
-                     reduction: float | None = None, static: str = "model", window=None,
-                     machine: GrindingMachine | None = None, spec=None, max_depth=None,
-                     lift_off: bool = True, until="exit", dt=None, start="slope",
+def grind_for_bridge(profile: Profile, bridge: Bridge,
+                     vehicles: Vehicle | Sequence[Vehicle] | dict[str, Vehicle],
+                     speeds: ArrayLike, *, bridge_start: float, target: float | None = None,
+                     reduction: float | None = None, static: str = "model",
+                     window: None | str | tuple[float, float] = None,
+                     machine: GrindingMachine | None = None,
+                     spec: tuple[float, float] | Sequence[tuple[float, float]] | None = None,
+                     max_depth: float | None = None, lift_off: bool = True,
+                     until: Literal["exit", "profile_end"] | float = "exit",
+                     dt: float | None = None,
+                     start: Literal["slope", "rest", "equilibrium"] | ArrayLike = "slope",
                      sense: str = "down", show_progress: bool | None = False
                      ) -> BridgeGrindResult:
     """The least grinding that keeps every vehicle's DAF at or under a target.

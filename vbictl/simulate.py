@@ -23,7 +23,9 @@ from __future__ import annotations
 
 import contextvars
 import warnings
+from collections.abc import Sequence
 from dataclasses import replace
+from typing import TYPE_CHECKING, Literal
 
 import control as ct
 import numpy as np
@@ -57,6 +59,20 @@ from .metrics import (
     _window_mask,
     static_reference,
 )
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from .bridges import Bridge
+    from .profiles import Profile
+    from .vehicles import Vehicle
+
+    # annotations only (never evaluated at run time): how a crossing starts (see
+    # start_state), where it ends, and a road profile -- none (smooth), a Profile or
+    # (distance, elevation) samples
+    Start = Literal["slope", "rest", "equilibrium"] | ArrayLike
+    Until = Literal["exit", "profile_end"] | float
+    RoadProfile = None | Profile | tuple[ArrayLike, ArrayLike]
 
 __all__ = ["crossing_response", "batch_crossings", "CrossingResponse", "BatchResult",
            "LiftOffWarning", "time_step_limit", "default_time_step", "static_reference",
@@ -154,7 +170,7 @@ def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds) -> np.ndarray:
     return fmax
 
 
-def time_step_limit(bridge, vehicle, speed) -> float:
+def time_step_limit(bridge: Bridge, vehicle: Vehicle, speed: float) -> float:
     """The coarsest time step (s) accepted for ``dt``: 1/8 of the shortest coupled period.
 
     Parameters
@@ -174,7 +190,7 @@ def time_step_limit(bridge, vehicle, speed) -> float:
     return 1.0 / (STEPS_PER_PERIOD_MIN * _highest_frequency(bridge, vehicle, speed))
 
 
-def default_time_step(bridge, vehicle, speed) -> float:
+def default_time_step(bridge: Bridge, vehicle: Vehicle, speed: float) -> float:
     """The time step (s) used when ``dt=None``: 1/50 of the shortest coupled period.
 
     Parameters
@@ -211,8 +227,9 @@ def _dt_from_frequency(fmax, dt) -> float:
     return dt
 
 
-def start_state(bridge, vehicle, profile=None, speed=None, *, bridge_start=0.0, start="slope",
-                initial_state=None) -> np.ndarray:
+def start_state(bridge: Bridge, vehicle: Vehicle, profile: RoadProfile = None,
+                speed: float | None = None, *, bridge_start: float = 0.0,
+                start: Start = "slope", initial_state: ArrayLike | None = None) -> np.ndarray:
     """The full state a crossing starts from: bridge modal states, then vehicle states.
 
     This is the state :func:`crossing_response` (both methods), :func:`batch_crossings`,
@@ -323,8 +340,10 @@ class CrossingResponse(ct.TimeResponseData):
         ``"fast"`` or ``"reference"``.
     """
 
-    def __init__(self, time, outputs, states, inputs, *, labels, position, bridge, vehicle,
-                 speed, bridge_start, output_points, method, check_lift_off=True):
+    def __init__(self, time: np.ndarray, outputs: np.ndarray, states: np.ndarray,
+                 inputs: np.ndarray, *, labels: dict, position: np.ndarray, bridge: Bridge,
+                 vehicle: Vehicle, speed: float, bridge_start: float,
+                 output_points: ArrayLike, method: str, check_lift_off: bool = True):
         super().__init__(time, outputs, states, inputs, output_labels=labels["outputs"],
                          state_labels=labels["states"], input_labels=labels["inputs"],
                          title=f"Crossing of {type(bridge).__name__} by {type(vehicle).__name__}",
@@ -474,7 +493,10 @@ class CrossingResponse(ct.TimeResponseData):
         """``point`` checked: an index of the output points (no negative wrap-around)."""
         return _check_point(point, self.output_points.size, named=False)
 
-    def daf(self, static="model", window=None, point=0, *, sense: str = "down"):
+    def daf(self, static: Literal["model", "beam"] | float | ArrayLike | CrossingResponse = "model",
+            window: None | str | tuple[float, float] = None,
+            point: int | Literal["all", "max"] = 0, *,
+            sense: Literal["down", "up", "abs"] = "down"):
         """Dynamic amplification factor: the peak deflection in ``sense`` over ``static``.
 
         Parameters
@@ -577,10 +599,15 @@ class CrossingResponse(ct.TimeResponseData):
 
 
 # --------------------------------------------------------------------------- single crossing
-def crossing_response(bridge, vehicle, profile=None, speed=None, *, bridge_start=0.0,
-                      duration=None, until="exit", dt=None, start="slope", initial_state=None,
-                      output_points=None, method="fast",
-                      solve_ivp_kwargs=None, backend="auto",
+def crossing_response(bridge: Bridge, vehicle: Vehicle, profile: RoadProfile = None,
+                      speed: float | None = None, *, bridge_start: float = 0.0,
+                      duration: float | None = None, until: Until = "exit",
+                      dt: float | None = None, start: Start = "slope",
+                      initial_state: ArrayLike | None = None,
+                      output_points: ArrayLike | None = None,
+                      method: Literal["fast", "reference"] = "fast",
+                      solve_ivp_kwargs: dict | None = None,
+                      backend: Literal["auto", "numpy", "numba"] = "auto",
                       show_progress: bool | None = None) -> CrossingResponse:
     """Simulate one vehicle crossing a bridge over a road profile.
 
@@ -766,10 +793,17 @@ def _broadcast_members(name, value, size):
     return None
 
 
-def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_start=0.0,
-                    until="exit", dt=None, output_points=None, static="model", window=None,
-                    sense="down", point="all", start="slope", initial_states=None,
-                    backend="auto") -> BatchResult:
+def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequence[Vehicle],
+                    profiles: RoadProfile | Sequence[Profile] = None,
+                    speeds: float | ArrayLike | None = None, *, bridge_start: float = 0.0,
+                    until: Until = "exit", dt: float | None = None,
+                    output_points: ArrayLike | None = None,
+                    static: Literal["model", "beam"] = "model",
+                    window: None | str | tuple[float, float] = None,
+                    sense: Literal["down", "up", "abs"] = "down",
+                    point: int | Literal["all", "max"] = "all", start: Start = "slope",
+                    initial_states: ArrayLike | None = None,
+                    backend: Literal["auto", "numpy", "numba"] = "auto") -> BatchResult:
     """Run many crossings as one vectorised batch and keep their summary metrics.
 
     Members share the geometry -- bridge type, length and mode shapes,
@@ -945,8 +979,10 @@ def batch_crossings(bridges, vehicles, profiles=None, speeds=None, *, bridge_sta
 
 
 # --------------------------------------------------------------------------- the notes' scheme
-def notes_euler_response(bridge, vehicle, profile, speed, *, bridge_start=0.0, x_end=None,
-                         convective=False, substeps=1, start="slope", initial_state=None):
+def notes_euler_response(bridge: Bridge, vehicle: Vehicle, profile: RoadProfile,
+                         speed: float, *, bridge_start: float = 0.0, x_end: float | None = None,
+                         convective: bool = False, substeps: int = 1, start: Start = "slope",
+                         initial_state: ArrayLike | None = None):
     """The study notes' own integration scheme, to reproduce their numbers -- not for new work.
 
     Forward Euler with one step per profile sample (``dt = dx / v / substeps``)

@@ -43,6 +43,7 @@ import json
 import math
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import pandas as pd
@@ -57,6 +58,15 @@ from .profiles.spectral import _profile_psds
 from .simulate import START_CONVENTIONS, batch_crossings
 from .units import ft, inch, slinch
 from .vehicles import SprungMass
+
+if TYPE_CHECKING:
+    import os
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike
+
+    from .bridges import Bridge
+    from .vehicles import Vehicle
 
 __all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "DafSpeedMap", "Scenario", "daf_vs_speed",
            "dominant_wavelengths", "monte_carlo", "summarize", "sweep"]
@@ -472,9 +482,11 @@ def _check_scenario(scenario, names):
     return scenario
 
 
-def sweep(grid: dict, scenario: Scenario | None = None, *, static: str = "model", window=None,
-          sense: str = "down", dt=None, chunk_size: int | None = None, client=None,
-          checkpoint=None, show_progress: bool | None = None) -> xr.Dataset:
+def sweep(grid: dict, scenario: Scenario | None = None, *, static: str = "model",
+          window: None | str | tuple[float, float] = None, sense: str = "down",
+          dt: float | None = None, chunk_size: int | None = None, client: object | None = None,
+          checkpoint: str | os.PathLike | None = None, show_progress: bool | None = None
+          ) -> xr.Dataset:
     """Crossings over every combination of the grid's parameter values, as a Dataset.
 
     Parameters
@@ -593,10 +605,13 @@ class _Checkpoint:
 
 
 # --------------------------------------------------------------------------- Monte Carlo
-def monte_carlo(n_samples: int, scenario: Scenario | None = None, *, vary=("phase",),
-                offset_range=None, seed=None, static: str = "model", window=None,
-                sense: str = "down", dt=None, chunk_size=None, client=None, checkpoint=None,
-                show_progress=None) -> xr.Dataset:
+def monte_carlo(n_samples: int, scenario: Scenario | None = None, *,
+                vary: Sequence[Literal["phase", "offset"]] = ("phase",),
+                offset_range: tuple[float, float] | None = None, seed: int | None = None,
+                static: str = "model", window: None | str | tuple[float, float] = None,
+                sense: str = "down", dt: float | None = None, chunk_size: int | None = None,
+                client: object | None = None, checkpoint: str | os.PathLike | None = None,
+                show_progress: bool | None = None) -> xr.Dataset:
     """Random phases and/or random profile positions for a given IRI and waviness.
 
     Parameters
@@ -669,7 +684,7 @@ def monte_carlo(n_samples: int, scenario: Scenario | None = None, *, vary=("phas
     return ds
 
 
-def summarize(ds: xr.Dataset, dim: str = "sample", percentiles=(5, 50, 95)):
+def summarize(ds: xr.Dataset, dim: str = "sample", percentiles: Sequence[float] = (5, 50, 95)):
     """Mean, standard deviation, extremes, percentiles and P(IM > 33 %) of each metric.
 
     Parameters
@@ -742,8 +757,9 @@ class DafSpeedMap:
     ([[20.0]], [1.05, 1.174])
     """
 
-    def __init__(self, speeds, daf, static, window, bridge_frequencies, dominant_wavelengths,
-                 batch):
+    def __init__(self, speeds: np.ndarray, daf: np.ndarray, static: str,
+                 window: None | str | tuple[float, float], bridge_frequencies: np.ndarray,
+                 dominant_wavelengths: np.ndarray, batch: dict):
         self.speeds = speeds
         self.daf = daf
         self.static = static
@@ -784,8 +800,9 @@ class DafSpeedMap:
         return daf_vs_speed_plot(self, **kwargs)
 
 
-def dominant_wavelengths(profile, count: int = 3, *, band=None,
-                         min_ratio: float = 0.1) -> np.ndarray:
+def dominant_wavelengths(profile: Profile, count: int = 3, *,
+                         band: tuple[float, float] | None = None, min_ratio: float = 0.1
+                         ) -> np.ndarray:
     """Wavelengths (m) of the largest peaks of a profile's elevation amplitude spectrum.
 
     The elevation is linearly detrended, Hann-windowed and zero-padded 8 times, and the
@@ -847,9 +864,11 @@ def dominant_wavelengths(profile, count: int = 3, *, band=None,
     return 1.0 / (n[best] + shift * (n[1] - n[0]))
 
 
-def daf_vs_speed(bridge, vehicle, profile, speeds, *, bridge_start: float = 0.0,
-                 static: str = "model", window=None, sense: str = "down", wavelengths=None,
-                 n_dominant: int = 3, dt: float | None = None) -> DafSpeedMap:
+def daf_vs_speed(bridge: Bridge, vehicle: Vehicle, profile: Profile | None, speeds: ArrayLike, *,
+                 bridge_start: float = 0.0, static: str = "model",
+                 window: None | str | tuple[float, float] = None, sense: str = "down",
+                 wavelengths: ArrayLike | None = None, n_dominant: int = 3, dt: float | None = None
+                 ) -> DafSpeedMap:
     """Dynamic amplification of one bridge over a range of speeds, batched.
 
     Runs :func:`vbictl.batch_crossings` (one vectorised batch, one member per speed) and

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal
 
 import control as ct
 import numpy as np
@@ -31,6 +32,11 @@ import scipy.linalg
 from . import _validation as check
 from ._lti import LTIModel, indexed
 from .units import g as _g
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "GOLDEN_CAR",
@@ -172,7 +178,8 @@ class Vehicle(LTIModel):
     def linear_model(self) -> LinearVehicleModel:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def equilibrium_state(self, zc, zc_dot) -> np.ndarray:  # pragma: no cover - abstract
+    def equilibrium_state(self, zc: ArrayLike,
+                          zc_dot: ArrayLike) -> np.ndarray:  # pragma: no cover - abstract
         """State in static equilibrium riding a contact point at ``zc`` moving at ``zc_dot``."""
         raise NotImplementedError
 
@@ -272,7 +279,8 @@ class SprungMass(Vehicle):
     3.2
     """
 
-    def __init__(self, mass, stiffness, damping, *, inputs="zc_dot", name=None):
+    def __init__(self, mass: float, stiffness: float, damping: float, *,
+                 inputs: Literal["zc_dot"] | tuple[str, str] = "zc_dot", name: str | None = None):
         self.mass = check.positive("mass", mass)
         self.stiffness = check.positive("stiffness", stiffness)
         self.damping = check.nonnegative("damping", damping)
@@ -280,7 +288,8 @@ class SprungMass(Vehicle):
         self._finish(inputs, name)
 
     @classmethod
-    def from_frequency(cls, mass, frequency, damping_ratio=0.0, **system) -> SprungMass:
+    def from_frequency(cls, mass: float, frequency: float, damping_ratio: float = 0.0, **system
+                       ) -> SprungMass:
         """A sprung mass with natural frequency ``frequency`` (Hz) and a damping ratio.
 
         ``system`` takes the constructor's ``inputs=`` and ``name=``.
@@ -292,7 +301,8 @@ class SprungMass(Vehicle):
         return cls(mass, k, 2 * zeta * np.sqrt(k * mass), **system)
 
     @classmethod
-    def from_damping_ratio(cls, mass, stiffness, damping_ratio=0.0, **system) -> SprungMass:
+    def from_damping_ratio(cls, mass: float, stiffness: float, damping_ratio: float = 0.0, **system
+                           ) -> SprungMass:
         """A sprung mass given its stiffness (N/m) and damping ratio (``c = 2 zeta sqrt(k m)``).
 
         ``system`` takes the constructor's ``inputs=`` and ``name=``.
@@ -323,7 +333,7 @@ class SprungMass(Vehicle):
     def _undamped_A(self) -> np.ndarray:
         return np.array([[0.0, 1.0], [-self.stiffness / self.mass, 0.0]])
 
-    def equilibrium_state(self, zc, zc_dot) -> np.ndarray:
+    def equilibrium_state(self, zc: ArrayLike, zc_dot: ArrayLike) -> np.ndarray:
         return np.array([np.ravel(zc)[0], np.ravel(zc_dot)[0]], dtype=float)
 
 
@@ -349,7 +359,8 @@ class MovingForce(Vehicle):
     100000.0
     """
 
-    def __init__(self, force, *, inputs="zc_dot", name=None):
+    def __init__(self, force: float, *, inputs: Literal["zc_dot"] | tuple[str, str] = "zc_dot",
+                 name: str | None = None):
         self.force = check.positive("force", force)
         self.axle_offsets = np.zeros(1)
         self._finish(inputs, name)
@@ -364,7 +375,7 @@ class MovingForce(Vehicle):
             Dfzd=z((1, 1)), Ca=z((1, 0)), Daz=z((1, 1)), Dazd=z((1, 1)),
             static_load=np.array([self.force]), state_names=())
 
-    def equilibrium_state(self, zc, zc_dot) -> np.ndarray:
+    def equilibrium_state(self, zc: ArrayLike, zc_dot: ArrayLike) -> np.ndarray:
         return np.zeros(0)
 
 
@@ -402,8 +413,9 @@ class QuarterCar(Vehicle):
     [1.21, 11.0]
     """
 
-    def __init__(self, sprung_mass, unsprung_mass, suspension_stiffness, suspension_damping,
-                 tire_stiffness, tire_damping=0.0, *, inputs="zc_dot", name=None):
+    def __init__(self, sprung_mass: float, unsprung_mass: float, suspension_stiffness: float,
+                 suspension_damping: float, tire_stiffness: float, tire_damping: float = 0.0, *,
+                 inputs: Literal["zc_dot"] | tuple[str, str] = "zc_dot", name: str | None = None):
         self.sprung_mass = check.positive("sprung_mass", sprung_mass)
         self.unsprung_mass = check.positive("unsprung_mass", unsprung_mass)
         self.suspension_stiffness = check.positive("suspension_stiffness", suspension_stiffness)
@@ -446,7 +458,7 @@ class QuarterCar(Vehicle):
     def _undamped_A(self) -> np.ndarray:
         return self._matrices(0.0, 0.0)
 
-    def equilibrium_state(self, zc, zc_dot) -> np.ndarray:
+    def equilibrium_state(self, zc: ArrayLike, zc_dot: ArrayLike) -> np.ndarray:
         zc, zcd = float(np.ravel(zc)[0]), float(np.ravel(zc_dot)[0])
         return np.array([zc, zcd, zc, zcd])
 
@@ -475,7 +487,8 @@ class GoldenCar(QuarterCar):
     [1.208, 11.005]
     """
 
-    def __init__(self, sprung_mass=1.0, *, inputs="zc_dot", name=None):
+    def __init__(self, sprung_mass: float = 1.0, *,
+                 inputs: Literal["zc_dot"] | tuple[str, str] = "zc_dot", name: str | None = None):
         ms = check.positive("sprung_mass", sprung_mass)
         p = GOLDEN_CAR
         super().__init__(ms, p["mu"] * ms, p["k2"] * ms, p["c"] * ms, p["k1"] * ms,
@@ -531,8 +544,10 @@ class TwoAxleTruck(Vehicle):
     [1.007, 1.258]
     """
 
-    def __init__(self, mass, pitch_inertia, wheelbase, cg_from_front, front_stiffness,
-                 front_damping, rear_stiffness, rear_damping, *, inputs="zc_dot", name=None):
+    def __init__(self, mass: float, pitch_inertia: float, wheelbase: float, cg_from_front: float,
+                 front_stiffness: float, front_damping: float, rear_stiffness: float,
+                 rear_damping: float, *, inputs: Literal["zc_dot"] | tuple[str, str] = "zc_dot",
+                 name: str | None = None):
         self.mass = check.positive("mass", mass)
         self.pitch_inertia = check.positive("pitch_inertia", pitch_inertia)
         self.wheelbase = check.positive("wheelbase", wheelbase)
@@ -587,7 +602,7 @@ class TwoAxleTruck(Vehicle):
     def _undamped_A(self) -> np.ndarray:
         return self._matrices(np.zeros(2))[0]
 
-    def equilibrium_state(self, zc, zc_dot) -> np.ndarray:
+    def equilibrium_state(self, zc: ArrayLike, zc_dot: ArrayLike) -> np.ndarray:
         # The body position that leaves both springs at their static deflection.
         T = self._lever()
         y = np.linalg.solve(T, np.ravel(np.asarray(zc, float))[:2])
@@ -656,7 +671,9 @@ class VehicleGroup(Vehicle):
     148066
     """
 
-    def __init__(self, vehicles, offsets, speed_ratios=None, *, inputs="zc_dot", name=None):
+    def __init__(self, vehicles: Sequence[Vehicle], offsets: Sequence[float],
+                 speed_ratios: Sequence[float] | None = None, *,
+                 inputs: Literal["zc_dot"] | tuple[str, str] = "zc_dot", name: str | None = None):
         vehicles = _vehicle_list("vehicles", vehicles)
 
         def per_vehicle(name, values, each):
@@ -717,7 +734,7 @@ class VehicleGroup(Vehicle):
         start = sum(v.n_states for v in self.vehicles[:k])
         return slice(start, start + self.vehicles[k].n_states)
 
-    def equilibrium_state(self, zc, zc_dot) -> np.ndarray:
+    def equilibrium_state(self, zc: ArrayLike, zc_dot: ArrayLike) -> np.ndarray:
         zc = np.ravel(np.asarray(zc, float))
         zcd = np.ravel(np.asarray(zc_dot, float))
         if zc.size != self.n_axles or zcd.size != self.n_axles:

@@ -28,6 +28,8 @@ from each end. The output keeps every input station: nothing is cut off.
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 from scipy import signal
 
@@ -37,8 +39,8 @@ from .profile import Profile
 __all__ = ["band_edges", "bandpass", "bandstop"]
 
 
-def band_edges(wavelength=None, *, frequency=None, speed=None,
-               rel_width: float = 0.2) -> tuple[float, float]:
+def band_edges(wavelength: float | None = None, *, frequency: float | None = None,
+               speed: float | None = None, rel_width: float = 0.2) -> tuple[float, float]:
     """Band ``(n_c (1 - rel_width), n_c (1 + rel_width))`` in cycles/m.
 
     The centre is ``n_c = 1 / wavelength`` or ``n_c = frequency / speed``.
@@ -133,8 +135,10 @@ _PARAMETERS = """\
 """
 
 
-def bandstop(profile: Profile, wavelength=None, *, rel_width: float = 0.2, frequency=None,
-             speed=None, order: int = 4, padtype="odd", padlen="auto") -> Profile:
+def bandstop(profile: Profile, wavelength: float | None = None, *, rel_width: float = 0.2,
+             frequency: float | None = None, speed: float | None = None, order: int = 4,
+             padtype: Literal["odd", "even", "constant"] | None = "odd",
+             padlen: Literal["auto"] | int = "auto") -> Profile:
     """Remove the band ``n_c (1 +- rel_width)`` from a profile, zero-phase.
 
     {parameters}
@@ -153,8 +157,10 @@ def bandstop(profile: Profile, wavelength=None, *, rel_width: float = 0.2, frequ
                    padtype, padlen)
 
 
-def bandpass(profile: Profile, wavelength=None, *, rel_width: float = 0.2, frequency=None,
-             speed=None, order: int = 4, padtype="odd", padlen="auto") -> Profile:
+def bandpass(profile: Profile, wavelength: float | None = None, *, rel_width: float = 0.2,
+             frequency: float | None = None, speed: float | None = None, order: int = 4,
+             padtype: Literal["odd", "even", "constant"] | None = "odd",
+             padlen: Literal["auto"] | int = "auto") -> Profile:
     """Keep only the band ``n_c (1 +- rel_width)`` of a profile, zero-phase.
 
     {parameters}

@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import sparse
@@ -62,6 +63,11 @@ from .straightedge import (
     _samples,
     check_straightedge,
 )
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
+    from numpy.typing import ArrayLike
 
 __all__ = ["DEFAULT_MACHINE", "GRIND_METHODS", "GrindResult", "GrindingInfeasible",
            "GrindingMachine", "grind",
@@ -135,7 +141,7 @@ class GrindingMachine:
         """Tightest upward curvature of a head path (1/m): ``8 depth_per_pass / wheelbase^2``."""
         return 8.0 * self.depth_per_pass / self.wheelbase ** 2
 
-    def sag_allowance(self, half_chord):
+    def sag_allowance(self, half_chord: ArrayLike):
         """Largest sag (m) of a head path below a chord of half-length ``half_chord`` (m)."""
         sag = 0.5 * self.sag_curvature * np.asarray(half_chord, dtype=float) ** 2
         return float(sag) if sag.ndim == 0 else sag
@@ -167,7 +173,7 @@ class GrindingMachine:
         sag_z = 0.5 * (z[i - k] + z[i + k]) - z[i]
         return A, np.maximum(0.0, self.sag_allowance(k * dx) - sag_z)
 
-    def constraints(self, profile: Profile, lags=None):
+    def constraints(self, profile: Profile, lags: Sequence[int] | None = None):
         """The machine's linear constraints on the depth of cut: ``A d <= b`` (module docstring).
 
         Parameters
@@ -192,7 +198,7 @@ class GrindingMachine:
         return (sparse.vstack([A for A, _ in parts], format="csr"),
                 np.concatenate([b for _, b in parts]))
 
-    def excess_sag(self, original: Profile, ground) -> float:
+    def excess_sag(self, original: Profile, ground: Profile) -> float:
         """Largest sag (m) of ``ground`` beyond what this machine can leave on ``original``.
 
         Zero (to rounding) for every surface the machine can cut; the unconstrained
@@ -313,9 +319,10 @@ def _trapezoid(n, dx):
     return weights
 
 
-def least_material_depth(profile: Profile, constraints, *, max_depth=None, refine=None,
-                         scale: float = 1e-3, max_rounds: int = 1000, extra_cost=(),
-                         volume_weight: float = 1.0):
+def least_material_depth(profile: Profile, constraints: Sequence[tuple[ArrayLike, ArrayLike]],
+                         *, max_depth: float | None = None, refine: Callable | None = None,
+                         scale: float = 1e-3, max_rounds: int = 1000,
+                         extra_cost: ArrayLike = (), volume_weight: float = 1.0):
     """The least material to remove from ``profile`` so that linear constraints hold.
 
     Minimises the removed volume ``sum w_i d_i`` (trapezoidal weights) over depths
@@ -647,8 +654,8 @@ def _resting_measure(r, m, limit):
 
 # --------------------------------------------------------------------------- grind
 def grind(profile: Profile, length: float, tolerance: float, method: str = "optimal",
-          kind: str = "rolling", max_depth=None, machine: GrindingMachine | None = None
-          ) -> GrindResult:
+          kind: str = "rolling", max_depth: float | None = None,
+          machine: GrindingMachine | None = None) -> GrindResult:
     """Lower the surface, as a grinding machine can, until a straightedge criterion holds.
 
     Material is only ever removed (the result is never above the original).

@@ -29,12 +29,17 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from .. import units
 from .._validation import ParameterError, literal
 from .profile import STATION_TOLERANCE, Profile, first_nonuniform
+
+if TYPE_CHECKING:
+    import os
+    from collections.abc import Sequence
 
 __all__ = ["read_erd", "read_profile_csv", "write_erd", "write_profile_csv"]
 
@@ -120,7 +125,8 @@ def _fields8(value: str, n: int) -> list[str]:
 
 
 # -- ERD -----------------------------------------------------------------------------
-def read_erd(path, *, elevation_unit=None, distance_unit=None) -> list[Profile]:
+def read_erd(path: str | os.PathLike, *, elevation_unit: str | None = None,
+             distance_unit: str | None = None) -> list[Profile]:
     """Read every channel of a UMTRI ERD text file.
 
     Parameters
@@ -246,8 +252,9 @@ def read_erd(path, *, elevation_unit=None, distance_unit=None) -> list[Profile]:
     return profiles
 
 
-def write_erd(path, profiles, *, elevation_unit: str = "m", distance_unit: str = "m",
-              title: str | None = None, digits: int = 10) -> None:
+def write_erd(path: str | os.PathLike, profiles: Profile | Sequence[Profile], *,
+              elevation_unit: str = "m", distance_unit: str = "m", title: str | None = None,
+              digits: int = 10) -> None:
     """Write profiles as the channels of a UMTRI ERD text file.
 
     Parameters
@@ -334,8 +341,9 @@ def write_erd(path, profiles, *, elevation_unit: str = "m", distance_unit: str =
 
 
 # -- CSV -----------------------------------------------------------------------------
-def read_profile_csv(path, distance_unit: str = "in", elevation_unit: str = "in", *,
-                     header="auto", delimiter: str = ",", resample=None, name=None,
+def read_profile_csv(path: str | os.PathLike, distance_unit: str = "in", elevation_unit: str = "in",
+                     *, header: bool | Literal["auto"] = "auto", delimiter: str = ",",
+                     resample: float | None = None, name: str | None = None,
                      tolerance: float = STATION_TOLERANCE) -> Profile:
     """Read a two-column (distance, elevation) text file into a :class:`Profile`.
 
@@ -412,9 +420,8 @@ def read_profile_csv(path, distance_unit: str = "in", elevation_unit: str = "in"
                                 tolerance=tolerance)
 
 
-def write_profile_csv(path, profile: Profile, *, distance_unit: str = "in",
-                      elevation_unit: str = "in", header: bool = False,
-                      digits: int = 10) -> None:
+def write_profile_csv(path: str | os.PathLike, profile: Profile, *, distance_unit: str = "in",
+                      elevation_unit: str = "in", header: bool = False, digits: int = 10) -> None:
     """Write ``distance, elevation`` rows (in the given units) for :func:`read_profile_csv`.
 
     Parameters

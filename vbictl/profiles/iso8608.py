@@ -21,6 +21,7 @@ from __future__ import annotations
 import functools
 import numbers
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import fft
@@ -28,6 +29,11 @@ from scipy import fft
 from .. import _validation as check
 from .profile import Profile, _grid_size
 from .spectral import ProfileSpectrum, octave_bands, profile_psd
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "ISO8608_BAND",
@@ -143,7 +149,7 @@ def iso8608_class(gd0: float) -> str:
     return _CLASSES[int(np.searchsorted(upper, gd0 * (1 + 1e-12), side="right"))]
 
 
-def iso8608_psd(n, gd0: float, waviness: float = 2.0, n0: float = ISO8608_N0):
+def iso8608_psd(n: ArrayLike, gd0: float, waviness: float = 2.0, n0: float = ISO8608_N0):
     """The ISO 8608 displacement PSD ``Gd(n) = Gd(n0) (n / n0)^(-w)`` (m^3).
 
     Parameters
@@ -270,9 +276,11 @@ def _check_band(band, nyquist=None, name="band") -> tuple[float, float]:
     return lo, hi
 
 
-def iso8608_profile(length: float, dx: float, *, road_class=None, gd0=None,
-                    waviness: float = 2.0, band=None, seed=None, which: str = "mean",
-                    start: float = 0.0, name=None, n0: float = ISO8608_N0) -> Profile:
+def iso8608_profile(length: float, dx: float, *, road_class: str | None = None,
+                    gd0: float | None = None, waviness: float = 2.0,
+                    band: tuple[float, float] | None = None,
+                    seed: int | np.random.Generator | None = None, which: str = "mean",
+                    start: float = 0.0, name: str | None = None, n0: float = ISO8608_N0) -> Profile:
     """A random ISO 8608 profile by random-phase harmonic superposition.
 
     ``z(x) = sum_k a_k cos(2 pi n_k x + phi_k)`` with harmonics ``n_k = k dn``
@@ -404,7 +412,7 @@ class ISO8608Fit:
         lo, hi = ISO_LIKE_WAVINESS
         return bool(lo <= self.waviness <= hi and self.gd0 >= 0.1 * iso8608_gd0("A"))
 
-    def psd(self, n):
+    def psd(self, n: ArrayLike):
         """The fitted PSD (m^3) at ``n`` (cycles/m)."""
         n = np.asarray(n, dtype=float)
         if self.n_break is None:
@@ -430,9 +438,9 @@ def _line_fit(u, y):
     return coef, sse
 
 
-def fit_iso8608(profile: Profile, *, band=None, two_slopes: bool = False,
-                fraction: float = 1.0 / 3.0, segment_length=None,
-                n0: float = ISO8608_N0) -> ISO8608Fit:
+def fit_iso8608(profile: Profile, *, band: tuple[float, float] | None = None,
+                two_slopes: bool = False, fraction: float = 1.0 / 3.0,
+                segment_length: float | None = None, n0: float = ISO8608_N0) -> ISO8608Fit:
     """Fit ``Gd(n0)`` and waviness to a profile's spectrum (ISO 8608 Annex C style).
 
     The Welch elevation PSD (:func:`~vbictl.profiles.spectral.profile_psd`) is
@@ -510,8 +518,8 @@ def _scaled(profile: Profile, factor: float, **meta) -> Profile:
                    name=profile.name, metadata={**profile.metadata, **meta})
 
 
-def scale_to_iri(profile: Profile, target: float, *, over=None, unit: str = "m/km",
-                 **iri_kwargs) -> Profile:
+def scale_to_iri(profile: Profile, target: float, *, over: tuple[float, float | None] | None = None,
+                 unit: str = "m/km", **iri_kwargs) -> Profile:
     """The profile scaled so that its IRI equals ``target``.
 
     The golden car is linear, so the IRI is proportional to the amplitude: the
@@ -571,9 +579,11 @@ def _scaled_to_iri_many(profiles, targets, unit: str = "m/km") -> list[Profile]:
                                                                   strict=True)]
 
 
-def profile_library(iris, wavinesses, realisations: int, *, length: float, dx: float,
-                    seed=None, unit: str = "in/mi", over=None, gd0: float = 256e-6,
-                    band=None, **iri_kwargs) -> dict:
+def profile_library(iris: Sequence[float], wavinesses: Sequence[float], realisations: int, *,
+                    length: float, dx: float, seed: int | np.random.Generator | None = None,
+                    unit: str = "in/mi", over: tuple[float, float | None] | None = None,
+                    gd0: float = 256e-6, band: tuple[float, float] | None = None, **iri_kwargs
+                    ) -> dict:
     """Profiles over (IRI, waviness, realisation), as in the study notes.
 
     For each waviness ``w`` and realisation ``r`` one ISO 8608 profile is drawn

@@ -7,9 +7,14 @@ for (:meth:`Profile.resample`, ``Profile.from_samples(..., resample=dx)``).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .. import _validation as check
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["Profile"]
 
@@ -101,7 +106,8 @@ class Profile:
     (0.005, -0.02)
     """
 
-    def __init__(self, elevation, dx, start=0.0, name=None, metadata=None):
+    def __init__(self, elevation: ArrayLike, dx: float, start: float = 0.0, name: str | None = None,
+                 metadata: dict | None = None):
         # The profile owns its samples: a copy, read-only, so that a caller's later edit
         # (a NaN written into the array it passed) cannot reach a metric unannounced.
         self.elevation = np.array(check.finite_array("elevation", elevation, ndim=1,
@@ -124,8 +130,9 @@ class Profile:
 
     # -- construction ------------------------------------------------------------
     @classmethod
-    def from_samples(cls, distance, elevation, *, resample=None, name=None, metadata=None,
-                     tolerance: float = STATION_TOLERANCE) -> Profile:
+    def from_samples(cls, distance: ArrayLike, elevation: ArrayLike, *,
+                     resample: float | None = None, name: str | None = None,
+                     metadata: dict | None = None, tolerance: float = STATION_TOLERANCE) -> Profile:
         """A profile from stations and elevations, refusing non-uniform stations.
 
         Parameters
@@ -234,13 +241,13 @@ class Profile:
         k = np.clip(np.floor(u).astype(int), 0, self.elevation.size - 2)
         return k, u - k
 
-    def elevation_at(self, x):
+    def elevation_at(self, x: ArrayLike):
         """Elevation (m) at station(s) ``x``, linear between samples."""
         k, frac = self._interval(x, "elevation_at")
         e = self.elevation
         return e[k] + frac * (e[k + 1] - e[k])
 
-    def slope_at(self, x):
+    def slope_at(self, x: ArrayLike):
         """Slope at station(s) ``x``: that of the interval starting at or before ``x``."""
         k, _ = self._interval(x, "slope_at")
         return self.slopes[k]
@@ -260,7 +267,7 @@ class Profile:
                              f"(dx={self.dx:g} m)")
         return i0, i1
 
-    def slice(self, start=None, stop=None) -> Profile:
+    def slice(self, start: float | None = None, stop: float | None = None) -> Profile:
         """The samples with stations in ``[start, stop]`` (m), as a new profile.
 
         Both ends must lie within the profile; the result starts at the first
@@ -276,7 +283,7 @@ class Profile:
         i0, i1 = self._index_range(start, stop)
         return self._replace(self.elevation[i0:i1 + 1].copy(), start=self.start + i0 * self.dx)
 
-    def resample(self, dx, method: str = "linear") -> Profile:
+    def resample(self, dx: float, method: str = "linear") -> Profile:
         """Interpolate onto a new spacing ``dx`` (m), from :attr:`start` to at most :attr:`end`.
 
         ``method`` is ``"linear"`` (the profile's own first-order hold) or
@@ -302,7 +309,7 @@ class Profile:
         return self._replace(np.asarray(z, dtype=float), dx=dx,
                              resampled={"method": method, "dx": dx, "source_dx": self.dx})
 
-    def scale(self, factor) -> Profile:
+    def scale(self, factor: float) -> Profile:
         """Elevations multiplied by ``factor``.
 
         Examples
@@ -312,7 +319,7 @@ class Profile:
         """
         return self._replace(self.elevation * check.real("factor", factor))
 
-    def shift(self, offset) -> Profile:
+    def shift(self, offset: float) -> Profile:
         """Stations moved by ``offset`` (m): the same road, renumbered.
 
         Examples

@@ -66,7 +66,7 @@ IRI_INIT_OPTIONS = ("e1926", "getpi", "0.5s")
 _UNITS = {"m/km": 1.0 / units.m_per_km, "in/mi": 1.0 / units.in_per_mi}
 
 
-def iri_state_transition(dx, speed=None) -> tuple[np.ndarray, np.ndarray]:
+def iri_state_transition(dx: float, speed: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The golden car's exact discrete recursion for a sample spacing ``dx`` (m).
 
     Parameters
@@ -587,8 +587,9 @@ def _segments(run: _Run, steps: _Steps, lo, hi, origin, limit, segment_length):
     return rows
 
 
-def iri(profile: Profile, *, segment_length=None, start=None, over=None, init: str = "e1926",
-        moving_average: bool = True, unit: str = "m/km", backend: str = "auto") -> IRIResult:
+def iri(profile: Profile, *, segment_length: float | None = None, start: float | None = None,
+        over: tuple[float, float] | None = None, init: str = "e1926", moving_average: bool = True,
+        unit: str = "m/km", backend: str = "auto") -> IRIResult:
     """International Roughness Index of a profile (ASTM E1926).
 
     Parameters
@@ -688,9 +689,9 @@ def _iri_values(profiles, *, start=None, over=None, unit: str = "m/km") -> np.nd
     return run.sums([lo, hi])[:, 0] / (hi - lo) * factor
 
 
-def mri(left: Profile, right: Profile, *, segment_length=None, start=None, over=None,
-        init: str = "e1926", moving_average: bool = True, unit: str = "m/km",
-        backend: str = "auto") -> IRIResult:
+def mri(left: Profile, right: Profile, *, segment_length: float | None = None,
+        start: float | None = None, over: tuple[float, float] | None = None, init: str = "e1926",
+        moving_average: bool = True, unit: str = "m/km", backend: str = "auto") -> IRIResult:
     """Mean Roughness Index: the mean of the two tracks' IRI (same options as :func:`iri`).
 
     Both tracks are filtered together and must share their stations.
@@ -768,8 +769,9 @@ def hri(left: Profile, right: Profile, **options) -> IRIResult:
     return iri(mean, **options)
 
 
-def continuous_iri(profile: Profile, base_length, *, start=None, init: str = "e1926",
-                   moving_average: bool = True, unit: str = "m/km", backend: str = "auto"):
+def continuous_iri(profile: Profile, base_length: float, *, start: float | None = None,
+                   init: str = "e1926", moving_average: bool = True, unit: str = "m/km",
+                   backend: str = "auto"):
     """IRI over a window of ``base_length`` sliding along the profile (localized roughness).
 
     One simulation runs from ``start`` (state carried along, as for

@@ -25,6 +25,7 @@ v = 50 mph), is :func:`power_at`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import signal
@@ -32,6 +33,9 @@ from scipy import signal
 from .. import _validation as check
 from ..units import mph
 from .profile import Profile
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = ["ProfileSpectrum", "octave_bands", "power_at", "profile_psd"]
 
@@ -89,7 +93,7 @@ class ProfileSpectrum:
         """Integral of the PSD over spatial frequency (the quantity's variance)."""
         return float(np.sum(self.psd * self._widths()))
 
-    def at(self, n) -> np.ndarray:
+    def at(self, n: ArrayLike) -> np.ndarray:
         """PSD at spatial frequency ``n`` (cycles/m), linear in log-log between values.
 
         Raises ``ValueError`` outside the range of positive frequencies held.
@@ -121,7 +125,8 @@ class ProfileSpectrum:
         return plotting.spectrum_plot(self, **kwargs)
 
 
-def profile_psd(profile: Profile, *, quantity: str = "elevation", segment_length=None,
+def profile_psd(profile: Profile, *, quantity: str = "elevation",
+                segment_length: float | None = None,
                 overlap: float = 0.5, window: str = "hann",
                 detrend: str = "linear") -> ProfileSpectrum:
     """Welch PSD of a profile's elevation, slope or acceleration in cycles/m.
@@ -283,7 +288,8 @@ def octave_bands(spectrum: ProfileSpectrum, fraction: float = 1.0,
                            metadata={**spectrum.metadata, "fraction": fraction, "counts": counts})
 
 
-def power_at(profile, spatial_frequency=None, *, bridge_frequency=None, speed=50 * mph,
+def power_at(profile: Profile | ProfileSpectrum, spatial_frequency: float | None = None, *,
+             bridge_frequency: float | None = None, speed: float = 50 * mph,
              **psd_kwargs) -> float:
     """Elevation PSD at one spatial frequency: the notes' "characterization parameter 1".
 
