@@ -276,3 +276,37 @@ def test_studies_run_the_compiled_kernel_whatever_the_cache_holds(monkeypatch):
     monkeypatch.setattr(studies, "batch_crossings", spy)
     sweep({"speed": [15.0, 20.0]}, SMALL, dt=DT, chunk_size=1)
     assert seen and set(seen) == {vb.simulate._engine.resolve_backend("auto")}
+
+
+# -- DAF-speed maps (vbictl.studies.daf_vs_speed) ------------------------------------------
+def test_daf_vs_speed_peaks_at_bridge_frequency_times_wavelength():
+    # 4 Hz, 40 m span, 2 % damping; a soft 1.2 Hz car rides a 3 m, 5 mm sinusoid, so
+    # v = f_b lambda = 12 m/s is the bridge resonance speed (13 waves on the span).
+    bridge = vb.SimplySupportedBeam.from_frequency(40.0, 4.0, mass=4e4, damping_ratio=0.02)
+    car = vb.SprungMass.from_frequency(2e3, 1.2, 0.1)
+    lam = 3.0
+    x = np.arange(0.0, 100.0, 0.05)
+    road = vb.Profile(0.005 * np.sin(2 * np.pi * x / lam), dx=0.05)
+    speeds = np.arange(8.0, 16.01, 0.25)
+    res = vb.daf_vs_speed(bridge, car, road, speeds, bridge_start=30.0)
+    np.testing.assert_allclose(res.dominant_wavelengths, [lam], rtol=1e-4)
+    np.testing.assert_allclose(res.resonance_speeds, [[4.0 * lam]], rtol=1e-4)
+    # Measured: peak DAF 1.39 at 11.75 m/s (12.0 m/s within 0.001), 1.07 at the ends.
+    assert res.peak_speed == pytest.approx(12.0, rel=0.05)
+    assert res.daf.max() > 1.2 * max(res.daf[0], res.daf[-1])
+    # Each member is the single crossing's DAF (the batch shares the finest member's step).
+    one = vb.crossing_response(bridge, car, road, 12.0, bridge_start=30.0)
+    assert res.daf[speeds == 12.0][0] == pytest.approx(one.daf(), rel=1e-3)
+    da = res.to_xarray()
+    assert da.dims == ("speed",) and da.attrs["static"] == "model"
+    np.testing.assert_allclose(res.to_pandas().to_numpy(), res.daf)
+
+
+def test_daf_vs_speed_given_wavelengths_and_bad_input():
+    bridge = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
+    res = vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [10.0, 20.0], wavelengths=[2.5, 5.0])
+    np.testing.assert_allclose(res.resonance_speeds, [[10.0, 20.0]])
+    with pytest.raises(ValueError, match="speeds must be > 0"):
+        vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [0.0, 20.0])
+    with pytest.raises(ValueError, match="static must be one of"):
+        vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [20.0], static="crawl")
