@@ -602,6 +602,56 @@ def _golden_car_deflection() -> ct.StateSpace:
                  outputs=["rectified_slope"], name="golden_car")
 
 
+def spatial_responses(data: SpatialFrequencyResponse | ct.StateSpace | ct.TransferFunction
+                      | Sequence, *, speed: float | None = None,
+                      spatial_frequencies: ArrayLike | None = None,
+                      inputs: str | int | Sequence[str | int] | None = None,
+                      outputs: str | int | Sequence[str | int] | None = None
+                      ) -> list[SpatialFrequencyResponse]:
+    """The responses a figure of ``data`` draws: each result as it is, each system evaluated
+    at ``speed`` by :func:`spatial_frequency_response`.
+
+    This is the computing half of :func:`vbictl.plotting.spatial_bode_plot` given systems:
+    the plotting module takes results and computes nothing, so it hands its input here.
+    Part of the package's interface, not of ``vbictl``'s namespace.
+
+    Parameters
+    ----------
+    data : SpatialFrequencyResponse, StateSpace, TransferFunction or list of them
+    speed : float, optional
+        Vehicle speed (m/s), > 0, at which systems are evaluated (required for them).
+    spatial_frequencies, inputs, outputs
+        For systems, as in :func:`spatial_frequency_response`.
+
+    Returns
+    -------
+    list of SpatialFrequencyResponse
+
+    Examples
+    --------
+    >>> import vbictl as vb
+    >>> car = vb.SprungMass.from_frequency(2e4, 3.0, 0.2)
+    >>> both = [car, vb.vehicle_force_response(car, 10.0)]
+    >>> [r.speed for r in vb.frequency.spatial_responses(both, speed=20.0, outputs="road_force")]
+    [20.0, 10.0]
+    """
+    items = data if isinstance(data, (list, tuple)) else [data]
+    out = []
+    for item in items:
+        if isinstance(item, SpatialFrequencyResponse):
+            out.append(item)
+        elif isinstance(item, (ct.StateSpace, ct.TransferFunction)):
+            if speed is None:
+                raise ValueError("speed (m/s) is required to plot a system against wavelength")
+            out.append(spatial_frequency_response(item, spatial_frequencies, speed=speed,
+                                                  inputs=inputs, outputs=outputs))
+        else:
+            raise TypeError("data must be a SpatialFrequencyResponse (from "
+                            "vbictl.spatial_frequency_response), a StateSpace/TransferFunction "
+                            f"with speed=..., or a list of them; got {type(item).__name__}")
+    return out
+
+
 def iri_gain(wavelength: ArrayLike, *, moving_average: float = 0.0):
     """The golden car's IRI response curve: rectified-slope gain per unit profile slope.
 

@@ -29,28 +29,6 @@ _PLOT_TYPES = {"bode": ct.bode_plot, "nichols": ct.nichols_plot,
                "svplot": ct.singular_values_plot, "nyquist": ct.nyquist_plot}
 
 
-def _as_responses(data, speed, spatial_frequencies, inputs, outputs):
-    from ..frequency import spatial_frequency_response
-
-    items = data if isinstance(data, (list, tuple)) else [data]
-    out = []
-    for item in items:
-        # By what it carries rather than by class: doctest collection may import
-        # vbictl.frequency twice, giving two SpatialFrequencyResponse classes.
-        if isinstance(item, ct.FrequencyResponseData) and hasattr(item, "spatial_frequencies"):
-            out.append(item)
-        elif isinstance(item, (ct.StateSpace, ct.TransferFunction)):
-            if speed is None:
-                raise ValueError("speed (m/s) is required to plot a system against wavelength")
-            out.append(spatial_frequency_response(item, spatial_frequencies, speed=speed,
-                                                  inputs=inputs, outputs=outputs))
-        else:
-            raise TypeError("data must be a SpatialFrequencyResponse (from "
-                            "vbictl.spatial_frequency_response), a StateSpace/TransferFunction "
-                            f"with speed=..., or a list of them; got {type(item).__name__}")
-    return out
-
-
 def spatial_bode_plot(data, *fmt, speed: float | None = None, spatial_frequencies=None,
                       inputs=None, outputs=None, xaxis: str = "wavelength",
                       wavelength_unit: str = "m", secondary_axis: bool = True,
@@ -61,8 +39,10 @@ def spatial_bode_plot(data, *fmt, speed: float | None = None, spatial_frequencie
     Parameters
     ----------
     data : SpatialFrequencyResponse, StateSpace or list of them
-        Responses from :func:`vbictl.spatial_frequency_response`, or systems to evaluate
-        at ``speed``.
+        Responses from :func:`vbictl.spatial_frequency_response` (or
+        :func:`vbictl.vehicle_force_response`), drawn as they are. Systems are evaluated at
+        ``speed`` first -- by the frequency layer (:func:`vbictl.frequency.spatial_responses`),
+        not here: this module computes nothing.
     *fmt
         Matplotlib format strings, passed to :func:`control.bode_plot`.
     speed : float, optional
@@ -96,7 +76,10 @@ def spatial_bode_plot(data, *fmt, speed: float | None = None, spatial_frequencie
     (2, 1)
     """
     check.choice("xaxis", xaxis, ("wavelength", "spatial_frequency"))
-    responses = _as_responses(data, speed, spatial_frequencies, inputs, outputs)
+    from ..frequency import spatial_responses
+
+    responses = spatial_responses(data, speed=speed, spatial_frequencies=spatial_frequencies,
+                                  inputs=inputs, outputs=outputs)
     unit = parse_quantity(f"1{wavelength_unit}", name="wavelength_unit")
     proxies = []
     for r in responses:
