@@ -306,7 +306,7 @@ def test_more_than_one_span(tmp_path, capsys):
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["bridge"]["type"] == "ContinuousBeam"
     # the first eigenvalue of the 2 x 32-element FE model, rescaled to 3 Hz, carries about
-    # eps lambda_max / lambda_1 = 1.4e-8 of rounding (tests/test_continuous.py::_rounding)
+    # eps lambda_max / lambda_1 = 1.4e-8 of rounding (tests/test_bridges.py::_rounding)
     assert summary["bridge"]["frequencies"][0] == pytest.approx(3.0, rel=1.4e-7)
     # the DAF of the governing span: the row names the midspan it was read at
     point = summary["crossings"][0]["output_point"]

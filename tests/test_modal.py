@@ -105,7 +105,7 @@ def _deck():
 
 def test_python_control_reference_path_on_a_modal_bridge():
     # python-control's input_output_response on vbictl.interconnect (DOP853, rtol 1e-10)
-    # against the RK4 engine at its default step; tolerances as test_continuous's (1e-5 of
+    # against the RK4 engine at its default step; tolerances as test_bridges.py's (1e-5 of
     # the peak deflection, 1e-6 of the contact force).
     lane2 = _deck().on_path("lane 2")
     fast = vb.crossing_response(lane2, TRUCK, speed=30.0, bridge_start=1.0)

@@ -181,7 +181,7 @@ def test_fast_reference_and_solve_ivp_agree(coupled_case):
 def test_python_control_reference_and_solve_ivp_agree(coupled_case):
     # python-control's input_output_response on interconnect() vs the independent DOP853
     # solve: within 1e-7 of the peak (the default run checks python-control's path on
-    # other cases: tests/test_start.py, test_continuous.py, test_modal_bridge.py)
+    # other cases: tests/test_start.py, test_bridges.py, test_modal.py)
     bridge, veh, profile, v, start, _ = coupled_case
     pc = vb.crossing_response(bridge, veh, profile, v, bridge_start=start, method="reference")
     ref = _ref(bridge, veh, profile, v, start, pc.time)

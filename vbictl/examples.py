@@ -160,7 +160,7 @@ _FE_VEHICLES = {1: (879290, 2652.23), 2: (161500, 1136.67), 3: (49846, 631.48),
 #: What the source does not give, assumed for the 100 ft grillage (see
 #: notes_grillage_100ft), and the three factors calibrated to its f1 and the 1-span
 #: K_mid of the three paths (least squares on their logarithms; residuals 0.08 %, 0.11 %,
-#: -0.34 %, 0.20 %; tests/test_modal_bridge.py checks them, and re-derives them in a slow
+#: -0.34 %, 0.20 %; tests/test_modal.py checks them, and re-derives them in a slow
 #: test).
 _DECK_100FT = {
     "girder_spacing": 8.5 * ft, "overhang": 3 * ft, "girder_centroid": 24.73 * inch,

@@ -8,7 +8,7 @@ from ..units import parse_quantity
 
 # The parser is built without python-control, scipy or the profile toolkit (``vbictl --help``
 # stays fast): the library is imported where a sub-command runs. The option choices that
-# come from the library are spelled out here; tests/test_cli_units.py checks they agree.
+# come from the library are spelled out here; tests/test_cli_common.py checks they agree.
 #: :data:`vbictl.profiles.straightedge.KINDS`
 STRAIGHTEDGE_KINDS = ("rolling", "sliding", "resting")
 #: :data:`vbictl.profiles.grinding.GRIND_METHODS`
