@@ -13,7 +13,15 @@ position, the same stage tables), written as loops so that
   numpy engine must;
 * shape values that are exactly zero (an axle off the span) skip their
   coupling terms, so approach and exit steps cost little more than the
-  vehicle's own equations.
+  vehicle's own equations;
+* each pass over a tile's members does several terms (four modes, four
+  matrix non-zeros) and touches few arrays, so that LLVM vectorises it (it
+  does only where it can check cheaply that no array written overlaps one
+  read) and the accumulators are loaded and stored once per four terms; the
+  RK4 sums are formed in the pass that forms each derivative;
+* the left limits a summary records at the end of a step are the next step's
+  first stage wherever the two stages' tables are equal (no breakpoint at the
+  node): the kernel then takes that stage's coupling from them.
 
 The kernels are compiled once and cached on disk (``cache=True``): the generic
 kernel once for every layout (its argument types do not depend on the layout),
@@ -40,75 +48,158 @@ TILE = 128
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
-def _deriv(yt, s, k, b0, nt, n, nv, na, phi, dphi, r, g, spd, Minv, CM, KM,
-           V, vptr, vcol, W, out, u, f):
-    """dy/dt of the tile's members at stage ``s`` of step ``k``, plus ``u`` and ``f``.
+def _couple(Y, s, k, b0, nt, n, nv, na, phi, dphi, on, r, g, spd, u):
+    """The vehicle inputs ``u = [x_v; zc; zc_dot]`` of the tile's members at stage ``s`` of
+    step ``k``, from the stage's states ``Y``.
 
-    The member parameters (``spd``, ``Minv``, ``CM``, ``KM``, ``V``, ``W``) are the tile's
-    own contiguous copies, indexed from 0; ``b0`` locates the tile in a per-member
-    profile's tables.
-
-    ``vptr``, ``vcol``: the columns of ``V`` that are non-zero for some member, row by row
-    (compressed rows): a group of vehicles has a block-diagonal model, and reading its
-    zeros for every member at every stage cost more than the arithmetic.
+    The modes go in blocks of four: one pass over the members loads and stores the two
+    accumulators once per four mode terms, and the stage's shape values are scalars of
+    the pass. Axles off the span (``on`` false: every shape value zero) add nothing.
     """
-    nr = nv + na
     Bp = r.shape[3]
     for c in range(nv):
         for bb in range(nt):
-            u[c, bb] = yt[2 * n + c, bb]
+            u[c, bb] = Y[2 * n + c, bb]
     # zc, zc_dot: mirrors contact_kinematics in _crossing.py (tests/test_crossing.py
     # compares them); the sums run term by term, so they agree to rounding
     for i in range(na):
+        zc, zd = nv + i, nv + na + i
         if Bp == 1:
             ri = r[s, k, i, 0]
             gi = g[s, k, i, 0]
             for bb in range(nt):
-                u[nv + i, bb] = ri
-                u[nv + na + i, bb] = spd[bb] * gi
+                u[zc, bb] = ri
+                u[zd, bb] = spd[bb] * gi
         else:
             for bb in range(nt):
-                u[nv + i, bb] = r[s, k, i, b0 + bb]
-                u[nv + na + i, bb] = spd[bb] * g[s, k, i, b0 + bb]
-        for j in range(n):
-            p = phi[s, k, i, j]
-            dp = dphi[s, k, i, j]
-            if p != 0.0 or dp != 0.0:
-                for bb in range(nt):
-                    u[nv + i, bb] += p * yt[j, bb]
-                    u[nv + na + i, bb] += spd[bb] * dp * yt[j, bb] + p * yt[n + j, bb]
-    # [x_v'; f] = V [x_v; zc; zc_dot]
-    for row in range(nr):
-        for bb in range(nt):
-            out[2 * n + row, bb] = 0.0  # rows 2n+nv.. are scratch for f
-        for e in range(vptr[row], vptr[row + 1]):
-            c = vcol[e]
+                u[zc, bb] = r[s, k, i, b0 + bb]
+                u[zd, bb] = spd[bb] * g[s, k, i, b0 + bb]
+        if not on[s, k, i]:
+            continue
+        j = 0
+        while j + 4 <= n:
+            p0, p1, p2, p3 = (phi[s, k, i, j], phi[s, k, i, j + 1], phi[s, k, i, j + 2],
+                              phi[s, k, i, j + 3])
+            d0, d1, d2, d3 = (dphi[s, k, i, j], dphi[s, k, i, j + 1], dphi[s, k, i, j + 2],
+                              dphi[s, k, i, j + 3])
             for bb in range(nt):
-                out[2 * n + row, bb] += V[row, c, bb] * u[c, bb]
-    for i in range(na):
-        for bb in range(nt):
-            f[i, bb] = out[2 * n + nv + i, bb]
-    for j in range(n):
-        for bb in range(nt):
-            out[j, bb] = yt[n + j, bb]
-            out[n + j, bb] = 0.0
-        for i in range(na):
-            p = phi[s, k, i, j]
-            if p != 0.0:
-                for bb in range(nt):
-                    out[n + j, bb] += p * (f[i, bb] - W[i, bb])
-        for bb in range(nt):
-            out[n + j, bb] = (out[n + j, bb] * Minv[j, bb] - CM[j, bb] * yt[n + j, bb]
-                              - KM[j, bb] * yt[j, bb])
+                q0, q1, q2, q3 = Y[j, bb], Y[j + 1, bb], Y[j + 2, bb], Y[j + 3, bb]
+                u[zc, bb] += p0 * q0 + p1 * q1 + p2 * q2 + p3 * q3
+                u[zd, bb] += (spd[bb] * (d0 * q0 + d1 * q1 + d2 * q2 + d3 * q3)
+                              + p0 * Y[n + j, bb] + p1 * Y[n + j + 1, bb]
+                              + p2 * Y[n + j + 2, bb] + p3 * Y[n + j + 3, bb])
+            j += 4
+        while j < n:
+            p, d = phi[s, k, i, j], dphi[s, k, i, j]
+            for bb in range(nt):
+                u[zc, bb] += p * Y[j, bb]
+                u[zd, bb] += spd[bb] * d * Y[j, bb] + p * Y[n + j, bb]
+            j += 1
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
-def _note(k, yt, u, f, b0, nt, n, nu, phi_out, A, aptr, acol, W, window,
-          full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, forces_only=False):
+def _sparse_rows(lo, hi, ptr, col, Mc, u, nt, out, o0):
+    """``out[o0 + row] = sum_e Mc[e] * u[col[e]]`` over the non-zeros ``e`` of rows ``lo`` to
+    ``hi`` (compressed rows: ``ptr``, ``col``; ``Mc`` the tile's non-zero values), four
+    non-zeros a pass over the members."""
+    for row in range(lo, hi):
+        o = o0 + row
+        for bb in range(nt):
+            out[o, bb] = 0.0
+        e = ptr[row]
+        end = ptr[row + 1]
+        while e + 4 <= end:
+            c0, c1, c2, c3 = col[e], col[e + 1], col[e + 2], col[e + 3]
+            for bb in range(nt):
+                out[o, bb] += (Mc[e, bb] * u[c0, bb] + Mc[e + 1, bb] * u[c1, bb]
+                               + Mc[e + 2, bb] * u[c2, bb] + Mc[e + 3, bb] * u[c3, bb])
+            e += 4
+        while e < end:
+            c0 = col[e]
+            for bb in range(nt):
+                out[o, bb] += Mc[e, bb] * u[c0, bb]
+            e += 1
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _rk(d, dr, yt, row, kacc, yo, dt, nt, mode):
+    """The RK4 sums of state ``row`` given its derivative ``d[dr]`` at a stage: ``mode`` 0
+    (the first stage) ``kacc = d``, ``yo = yt + dt d / 2``; 1: ``kacc += 2 d``, ``yo = yt +
+    dt d / 2``; 2: the same with ``dt d``; 3 (the last): ``yo = yt + dt (kacc + d) / 6``.
+
+    One loop for one row, touching few arrays: LLVM vectorises a loop only when it can
+    check cheaply at run time that the arrays it writes overlap none it reads.
+    """
+    if mode == 0:
+        for bb in range(nt):
+            kacc[row, bb] = d[dr, bb]
+            yo[row, bb] = yt[row, bb] + 0.5 * dt[bb] * d[dr, bb]
+    elif mode == 3:
+        for bb in range(nt):
+            yo[row, bb] = yt[row, bb] + (dt[bb] / 6.0) * (kacc[row, bb] + d[dr, bb])
+    else:
+        c = 0.5 if mode == 1 else 1.0
+        for bb in range(nt):
+            kacc[row, bb] += 2.0 * d[dr, bb]
+            yo[row, bb] = yt[row, bb] + c * dt[bb] * d[dr, bb]
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _advance(Y, s, k, nt, n, nv, na, phi, on, Minv, CM, KM, W, vf, fw, qdd, onl, yt, kacc,
+             dt, mode, yo):
+    """The rest of the stage once the vehicle rows ``vf = [x_v'; f]`` are known: the modal
+    accelerations, and the RK4 sums (:func:`_rk`, ``mode``) of every state.
+
+    The modal force ``sum_i phi_ij (f_i - W_i)`` runs over the axles on the span (their
+    ``f_i - W_i`` first formed in ``fw``), the last two in the pass that forms the
+    acceleration, any others first into ``qdd[1]``. ``onl``: scratch for the axles'
+    indices.
+    """
+    m = 0
+    for i in range(na):
+        if on[s, k, i]:
+            onl[m] = i
+            for bb in range(nt):
+                fw[m, bb] = vf[nv + i, bb] - W[i, bb]
+            m += 1
+    if m == 0:
+        for bb in range(nt):
+            fw[0, bb] = 0.0
+    ta = max(m - 2, 0)
+    tb = max(m - 1, 0)
+    for j in range(n):
+        pa = phi[s, k, onl[ta], j] if m >= 2 else 0.0
+        pb = phi[s, k, onl[tb], j] if m >= 1 else 0.0
+        if m > 2:
+            p = phi[s, k, onl[0], j]
+            for bb in range(nt):
+                qdd[1, bb] = p * fw[0, bb]
+            for t in range(1, m - 2):
+                p = phi[s, k, onl[t], j]
+                for bb in range(nt):
+                    qdd[1, bb] += p * fw[t, bb]
+            for bb in range(nt):
+                qdd[0, bb] = ((qdd[1, bb] + pa * fw[ta, bb] + pb * fw[tb, bb]) * Minv[j, bb]
+                              - CM[j, bb] * Y[n + j, bb] - KM[j, bb] * Y[j, bb])
+        else:
+            for bb in range(nt):
+                qdd[0, bb] = ((pa * fw[ta, bb] + pb * fw[tb, bb]) * Minv[j, bb]
+                              - CM[j, bb] * Y[n + j, bb] - KM[j, bb] * Y[j, bb])
+        _rk(Y, n + j, yt, j, kacc, yo, dt, nt, mode)
+        _rk(qdd, 0, yt, n + j, kacc, yo, dt, nt, mode)
+    for r_ in range(nv):
+        _rk(vf, r_, yt, 2 * n + r_, kacc, yo, dt, nt, mode)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _note(k, yt, u, f, b0, nt, n, nu, phi_out, Ac, aptr, acol, W, window,
+          full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, tmp,
+          forces_only=False):
     """Record node ``k``: every signal (``full``) or the running extremes
-    (``forces_only``: of the contact forces and accelerations only); ``aptr``, ``acol``:
-    the non-zero columns of ``A``; ``A`` and ``W`` are the tile's copies (as in
-    :func:`_deriv`), the records the whole batch's."""
+    (``forces_only``: of the contact forces and accelerations only); ``Ac``, ``aptr``,
+    ``acol``: the tile's non-zeros of the acceleration rows (as :func:`_sparse_rows`
+    takes them), ``W`` the tile's copy, the records the whole batch's; ``f``: the road
+    forces are its rows ``f0`` on; ``tmp``: scratch of ``max(n_out, n_acc)`` rows."""
     na = W.shape[0]
     nx = yt.shape[0]
     if full:
@@ -120,71 +211,83 @@ def _note(k, yt, u, f, b0, nt, n, nu, phi_out, A, aptr, acol, W, window,
                 us[k, c, b0 + bb] = u[c, bb]
         for i in range(na):
             for bb in range(nt):
-                fs[k, i, b0 + bb] = f[i, bb]
+                fs[k, i, b0 + bb] = f[nu - 2 * na + i, bb]
         return
-    for o in range(0 if forces_only else phi_out.shape[0]):
-        for bb in range(nt):
-            w = 0.0
+    if not forces_only:
+        for o in range(phi_out.shape[0]):
+            for bb in range(nt):
+                tmp[o, bb] = 0.0
             for j in range(n):
-                w += phi_out[o, j] * yt[j, bb]
-            b = b0 + bb
-            w_max[o, b] = max(w_max[o, b], w)
-            w_min[o, b] = min(w_min[o, b], w)
+                po = phi_out[o, j]
+                for bb in range(nt):
+                    tmp[o, bb] += po * yt[j, bb]
+            for bb in range(nt):
+                w = tmp[o, bb]
+                b = b0 + bb
+                w_max[o, b] = max(w_max[o, b], w)
+                w_min[o, b] = min(w_min[o, b], w)
             if window[k]:
-                w_wmax[o, b] = max(w_wmax[o, b], w)
-                w_wmin[o, b] = min(w_wmin[o, b], w)
+                for bb in range(nt):
+                    w = tmp[o, bb]
+                    b = b0 + bb
+                    w_wmax[o, b] = max(w_wmax[o, b], w)
+                    w_wmin[o, b] = min(w_wmin[o, b], w)
+    nv = nu - 2 * na
     for i in range(na):
         for bb in range(nt):
             b = b0 + bb
-            contact = W[i, bb] - f[i, bb]
+            contact = W[i, bb] - f[nv + i, bb]
             c_max[i, b] = max(c_max[i, b], contact)
             c_min[i, b] = min(c_min[i, b], contact)
-    for a in range(A.shape[0]):
+    n_acc = aptr.size - 1
+    _sparse_rows(0, n_acc, aptr, acol, Ac, u, nt, tmp, 0)
+    for a in range(n_acc):
         for bb in range(nt):
             b = b0 + bb
-            acc = 0.0
-            for e in range(aptr[a], aptr[a + 1]):
-                acc += A[a, acol[e], bb] * u[acol[e], bb]
-            a_max[a, b] = max(a_max[a, b], abs(acc))
+            a_max[a, b] = max(a_max[a, b], abs(tmp[a, bb]))
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
-def _kernel(h, phi, dphi, r, g, phi_out, Minv, CM, KM, spd, V, vptr, vcol, A, aptr, acol, W,
-            y, window, full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max,
-            cl_max, cl_min, al_max):
+def _kernel(h, phi, dphi, on, reuse, r, g, phi_out, Minv, CM, KM, spd, Vc, vptr, vcol, Ac,
+            aptr, acol, W, y, window, full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max,
+            c_min, a_max, cl_max, cl_min, al_max):
     S = h.size
     n = Minv.shape[0]
     na = W.shape[0]
     nx = y.shape[0]
     nv = nx - 2 * n
     nu = nv + 2 * na
+    nr = nv + na
     B = y.shape[1]
-    rows = nx + na  # derivative rows, plus scratch for the road forces
-    k1 = np.empty((rows, TILE))
-    k2 = np.empty((rows, TILE))
-    k3 = np.empty((rows, TILE))
-    k4 = np.empty((rows, TILE))
-    yt = np.empty((nx, TILE))
-    ytmp = np.empty((nx, TILE))
-    u = np.empty((nu, TILE))
-    u2 = np.empty((nu, TILE))
-    f = np.empty((na, TILE))
-    f2 = np.empty((na, TILE))
-    dt = np.empty(TILE)
+    T = min(TILE, B)
+    yt = np.empty((nx, T))
+    ya = np.empty((nx, T))  # stage states, alternately: no array is read and written
+    yb = np.empty((nx, T))  # at once, so LLVM's overlap checks pass and it vectorises
+    kacc = np.empty((nx, T))
+    u = np.empty((nu, T))
+    vf = np.empty((nr, T))
+    ul = np.empty((nu, T))  # the left limits' (kept for the next step's first stage)
+    vfl = np.empty((nr, T))
+    fw = np.empty((max(na, 1), T))
+    qdd = np.empty((2, T))
+    onl = np.zeros(max(na, 1), dtype=np.int64)
+    dt = np.empty(T)
+    tmp = np.empty((max(phi_out.shape[0], aptr.size - 1, 1), T))
     # the tile's member parameters, copied contiguous and indexed from 0: indices b0 + bb
     # kept LLVM from vectorising the member loops
-    spd_t = np.empty(TILE)
-    Minv_t = np.empty((n, TILE))
-    CM_t = np.empty((n, TILE))
-    KM_t = np.empty((n, TILE))
-    V_t = np.empty((V.shape[0], nu, TILE))
-    A_t = np.empty((A.shape[0], nu, TILE))
-    W_t = np.empty((na, TILE))
-    for b0 in range(0, B, TILE):
-        nt = min(TILE, B - b0)
+    spd_t = np.empty(T)
+    Minv_t = np.empty((n, T))
+    CM_t = np.empty((n, T))
+    KM_t = np.empty((n, T))
+    Vc_t = np.empty((Vc.shape[0], T))
+    Ac_t = np.empty((Ac.shape[0], T))
+    W_t = np.empty((na, T))
+    for b0 in range(0, B, T):
+        nt = min(T, B - b0)
         for c in range(nx):
             for bb in range(nt):
                 yt[c, bb] = y[c, b0 + bb]
+                kacc[c, bb] = 0.0
         for bb in range(nt):
             spd_t[bb] = spd[b0 + bb]
         for j in range(n):
@@ -192,53 +295,54 @@ def _kernel(h, phi, dphi, r, g, phi_out, Minv, CM, KM, spd, V, vptr, vcol, A, ap
                 Minv_t[j, bb] = Minv[j, b0 + bb]
                 CM_t[j, bb] = CM[j, b0 + bb]
                 KM_t[j, bb] = KM[j, b0 + bb]
-        for row in range(V.shape[0]):
-            for c in range(nu):
-                for bb in range(nt):
-                    V_t[row, c, bb] = V[row, c, b0 + bb]
-        for row in range(A.shape[0]):
-            for c in range(nu):
-                for bb in range(nt):
-                    A_t[row, c, bb] = A[row, c, b0 + bb]
+        for e in range(Vc.shape[0]):
+            for bb in range(nt):
+                Vc_t[e, bb] = Vc[e, b0 + bb]
+        for e in range(Ac.shape[0]):
+            for bb in range(nt):
+                Ac_t[e, bb] = Ac[e, b0 + bb]
         for i in range(na):
             for bb in range(nt):
                 W_t[i, bb] = W[i, b0 + bb]
         for k in range(S):
             for bb in range(nt):
                 dt[bb] = h[k] / spd_t[bb]
-            _deriv(yt, 0, k, b0, nt, n, nv, na, phi, dphi, r, g, spd_t, Minv_t, CM_t, KM_t,
-                   V_t, vptr, vcol, W_t, k1, u, f)
-            _note(k, yt, u, f, b0, nt, n, nu, phi_out, A_t, aptr, acol, W_t, window,
-                  full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max)
-            for c in range(nx):
-                for bb in range(nt):
-                    ytmp[c, bb] = yt[c, bb] + 0.5 * dt[bb] * k1[c, bb]
-            _deriv(ytmp, 1, k, b0, nt, n, nv, na, phi, dphi, r, g, spd_t, Minv_t, CM_t, KM_t,
-                   V_t, vptr, vcol, W_t, k2, u2, f2)
-            for c in range(nx):
-                for bb in range(nt):
-                    ytmp[c, bb] = yt[c, bb] + 0.5 * dt[bb] * k2[c, bb]
-            _deriv(ytmp, 1, k, b0, nt, n, nv, na, phi, dphi, r, g, spd_t, Minv_t, CM_t, KM_t,
-                   V_t, vptr, vcol, W_t, k3, u2, f2)
-            for c in range(nx):
-                for bb in range(nt):
-                    ytmp[c, bb] = yt[c, bb] + dt[bb] * k3[c, bb]
-            _deriv(ytmp, 2, k, b0, nt, n, nv, na, phi, dphi, r, g, spd_t, Minv_t, CM_t, KM_t,
-                   V_t, vptr, vcol, W_t, k4, u2, f2)
-            for c in range(nx):
-                for bb in range(nt):
-                    yt[c, bb] = yt[c, bb] + (dt[bb] / 6.0) * (
-                        k1[c, bb] + 2.0 * k2[c, bb] + 2.0 * k3[c, bb] + k4[c, bb])
+            if not full and k > 0 and reuse[k]:
+                # the stage-0 tables equal the last step's stage-2 ones: its left limits
+                # are this stage's inputs and road forces; only x_v' is left to form
+                u, ul = ul, u
+                vf, vfl = vfl, vf
+                _sparse_rows(0, nv, vptr, vcol, Vc_t, u, nt, vf, 0)
+            else:
+                _couple(yt, 0, k, b0, nt, n, nv, na, phi, dphi, on, r, g, spd_t, u)
+                _sparse_rows(0, nr, vptr, vcol, Vc_t, u, nt, vf, 0)
+            _note(k, yt, u, vf, b0, nt, n, nu, phi_out, Ac_t, aptr, acol, W_t, window,
+                  full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, tmp)
+            _advance(yt, 0, k, nt, n, nv, na, phi, on, Minv_t, CM_t, KM_t, W_t, vf, fw, qdd,
+                     onl, yt, kacc, dt, 0, ya)
+            src, dst = ya, yb
+            for mode in range(1, 4):  # the middle stages (at the step's middle), the end
+                s = 1 if mode < 3 else 2
+                _couple(src, s, k, b0, nt, n, nv, na, phi, dphi, on, r, g, spd_t, ul)
+                _sparse_rows(0, nr, vptr, vcol, Vc_t, ul, nt, vfl, 0)
+                _advance(src, s, k, nt, n, nv, na, phi, on, Minv_t, CM_t, KM_t, W_t, vfl, fw,
+                         qdd, onl, yt, kacc, dt, mode, dst)
+                src, dst = dst, src
+            yt, yb = yb, yt  # the last stage wrote the new state to yb
             if not full:  # left limits at the end node (stage 2 at the new state)
-                _deriv(yt, 2, k, b0, nt, n, nv, na, phi, dphi, r, g, spd_t, Minv_t, CM_t, KM_t,
-                       V_t, vptr, vcol, W_t, k4, u2, f2)
-                _note(k, yt, u2, f2, b0, nt, n, nu, phi_out, A_t, aptr, acol, W_t, window,
+                _couple(yt, 2, k, b0, nt, n, nv, na, phi, dphi, on, r, g, spd_t, ul)
+                _sparse_rows(nv, nr, vptr, vcol, Vc_t, ul, nt, vfl, 0)
+                _note(k, yt, ul, vfl, b0, nt, n, nu, phi_out, Ac_t, aptr, acol, W_t, window,
                       full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, cl_max, cl_min, al_max,
-                      True)
-        _deriv(yt, 2, S - 1, b0, nt, n, nv, na, phi, dphi, r, g, spd_t, Minv_t, CM_t, KM_t,
-               V_t, vptr, vcol, W_t, k1, u, f)
-        _note(S, yt, u, f, b0, nt, n, nu, phi_out, A_t, aptr, acol, W_t, window,
-              full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max)
+                      tmp, True)
+        if full:
+            _couple(yt, 2, S - 1, b0, nt, n, nv, na, phi, dphi, on, r, g, spd_t, u)
+            _sparse_rows(nv, nr, vptr, vcol, Vc_t, u, nt, vf, 0)
+        else:  # the end node's signals are the last left limits
+            u, ul = ul, u
+            vf, vfl = vfl, vf
+        _note(S, yt, u, vf, b0, nt, n, nu, phi_out, Ac_t, aptr, acol, W_t, window,
+              full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, tmp)
         for c in range(nx):
             for bb in range(nt):
                 y[c, b0 + bb] = yt[c, bb]
@@ -250,6 +354,31 @@ def _nonzero_columns(a) -> tuple[np.ndarray, np.ndarray]:
     used = np.any(np.asarray(a) != 0, axis=0)
     ptr = np.concatenate([[0], np.cumsum(used.sum(axis=1))]).astype(np.int64)
     return ptr, np.nonzero(used)[1].astype(np.int64)
+
+
+def _compressed(a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(values, ptr, col)``: the ``(B, rows, cols)`` member matrices ``a`` as compressed
+    rows of the entries non-zero for some member (:func:`_nonzero_columns`), the values
+    batch-last, ``(non-zeros, B)``."""
+    a = np.asarray(a, dtype=float)
+    ptr, col = _nonzero_columns(a)
+    rows = np.repeat(np.arange(ptr.size - 1), np.diff(ptr))
+    return np.ascontiguousarray(a[:, rows, col].T), ptr, col
+
+
+def _on_span(P) -> np.ndarray:
+    """``(3, S, na)``: whether an axle has a non-zero shape value or slope at a stage."""
+    return np.any(P.phi != 0, axis=3) | np.any(P.dphi != 0, axis=3)
+
+
+def _continuous(P) -> np.ndarray:
+    """``(S,)``: whether step ``k``'s stage-0 tables (shapes, slopes, profile) equal step
+    ``k - 1``'s stage-2 ones exactly, so that the left limits at node ``k`` are the first
+    RK4 stage of step ``k`` (false for the first step)."""
+    same = np.ones(P.h.size - 1, dtype=np.bool_)
+    for t in (P.phi, P.dphi, P.r, P.g):
+        same &= np.all((t[2, :-1] == t[0, 1:]).reshape(same.size, -1), axis=1)
+    return np.concatenate([[False], same])
 
 
 def _generic_call(P, full: bool, window):
@@ -275,13 +404,12 @@ def _generic_call(P, full: bool, window):
     window = np.ones(S + 1, dtype=np.bool_) if window is None else np.asarray(window, bool)
     M = np.asarray(P.M, float)
     args = (np.ascontiguousarray(P.h, dtype=float), np.ascontiguousarray(P.phi, dtype=float),
-            np.ascontiguousarray(P.dphi, dtype=float),
+            np.ascontiguousarray(P.dphi, dtype=float), _on_span(P), _continuous(P),
             np.ascontiguousarray(np.swapaxes(P.r, 2, 3), dtype=float),
             np.ascontiguousarray(np.swapaxes(P.g, 2, 3), dtype=float),
             np.ascontiguousarray(P.phi_out, dtype=float), batch_last(1.0 / M),
             batch_last(P.C / M), batch_last(P.K / M), np.ascontiguousarray(P.speed, dtype=float),
-            batch_last(P.vehicle), *_nonzero_columns(P.vehicle), batch_last(P.accel),
-            *_nonzero_columns(P.accel), batch_last(P.W), y, window, full,
+            *_compressed(P.vehicle), *_compressed(P.accel), batch_last(P.W), y, window, full,
             ys, us, fs, *extremes.values())
 
     def finish():
