@@ -104,10 +104,22 @@ def _sparse_rows(lo, hi, ptr, col, Mc, u, nt, out, o0):
     non-zeros a pass over the members."""
     for row in range(lo, hi):
         o = o0 + row
-        for bb in range(nt):
-            out[o, bb] = 0.0
         e = ptr[row]
         end = ptr[row + 1]
+        if e + 4 <= end:  # the first pass sets the sum, the others add to it
+            c0, c1, c2, c3 = col[e], col[e + 1], col[e + 2], col[e + 3]
+            for bb in range(nt):
+                out[o, bb] = (Mc[e, bb] * u[c0, bb] + Mc[e + 1, bb] * u[c1, bb]
+                              + Mc[e + 2, bb] * u[c2, bb] + Mc[e + 3, bb] * u[c3, bb])
+            e += 4
+        elif e < end:
+            c0 = col[e]
+            for bb in range(nt):
+                out[o, bb] = Mc[e, bb] * u[c0, bb]
+            e += 1
+        else:
+            for bb in range(nt):
+                out[o, bb] = 0.0
         while e + 4 <= end:
             c0, c1, c2, c3 = col[e], col[e + 1], col[e + 2], col[e + 3]
             for bb in range(nt):
@@ -121,7 +133,7 @@ def _sparse_rows(lo, hi, ptr, col, Mc, u, nt, out, o0):
             e += 1
 
 
-@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
 def _rk(d, dr, yt, row, kacc, yo, dt, nt, mode):
     """The RK4 sums of state ``row`` given its derivative ``d[dr]`` at a stage: ``mode`` 0
     (the first stage) ``kacc = d``, ``yo = yt + dt d / 2``; 1: ``kacc += 2 d``, ``yo = yt +
@@ -217,10 +229,19 @@ def _note(k, yt, u, f, b0, nt, n, nu, phi_out, Ac, aptr, acol, W, window,
         for o in range(phi_out.shape[0]):
             for bb in range(nt):
                 tmp[o, bb] = 0.0
-            for j in range(n):
+            j = 0
+            while j + 4 <= n:  # four modes a pass, as in _couple
+                p0, p1, p2, p3 = phi_out[o, j], phi_out[o, j + 1], phi_out[o, j + 2], \
+                    phi_out[o, j + 3]
+                for bb in range(nt):
+                    tmp[o, bb] += (p0 * yt[j, bb] + p1 * yt[j + 1, bb] + p2 * yt[j + 2, bb]
+                                   + p3 * yt[j + 3, bb])
+                j += 4
+            while j < n:
                 po = phi_out[o, j]
                 for bb in range(nt):
                     tmp[o, bb] += po * yt[j, bb]
+                j += 1
             for bb in range(nt):
                 w = tmp[o, bb]
                 b = b0 + bb
@@ -712,9 +733,11 @@ def run_special(P, window, lanes=None) -> dict:
 
 #: Estimated CPU seconds per member-step, ``a + b * nx * nu`` (``nx`` states, ``nu``
 #: vehicle inputs), and per step of the batch, measured on a 2-core Xeon:
-#: ``(a, b, per_step)``.
+#: ``(a, b, per_step)``. The generic kernel's ``b`` from wide layouts on an AMD EPYC
+#: (512 members: 30 modes x 1 vehicle 0.21-0.26 us, 10 x 8 0.31-0.37 us; the estimate
+#: errs high for many vehicles, whose axles are mostly off the span).
 COST_NUMPY = (4e-7, 8e-9, 2e-4)
-COST_GENERIC = (2e-8, 3e-9, 1.2e-6)
+COST_GENERIC = (2e-8, 1e-9, 1.2e-6)
 COST_SPECIAL = (8e-9, 1.2e-9, 0.0)
 #: Estimated CPU seconds to compile the generic kernel, and a generated one from the
 #: length of its source, ``a + (chars / 1e4) ** b`` (8 s for one mode and a sprung mass,
