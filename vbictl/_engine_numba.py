@@ -25,7 +25,7 @@ position, the same stage tables), written as loops so that
 
 The kernels are compiled once and cached on disk (``cache=True``): the generic
 kernel once for every layout (its argument types do not depend on the layout),
-a generated kernel once per layout. Compiling takes 10 to 40 s of CPU, so
+a generated kernel once per layout. Compiling takes 8 to 40 s of CPU, so
 ``backend="auto"`` never makes a short call wait for it: :func:`run_auto` runs
 the call on what is compiled already (or the numpy engine) and has
 :mod:`vbictl._jit` compile the better kernel in the background.
@@ -206,7 +206,7 @@ def _advance(Y, s, k, nt, n, nv, na, phi, on, Minv, CM, KM, W, vf, fw, qdd, onl,
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
 def _note(k, yt, u, f, b0, nt, n, nu, phi_out, Ac, aptr, acol, W, window,
           full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, tmp,
-          forces_only=False):
+          forces_only):
     """Record node ``k``: every signal (``full``) or the running extremes
     (``forces_only``: of the contact forces and accelerations only); ``Ac``, ``aptr``,
     ``acol``: the tile's non-zeros of the acceleration rows (as :func:`_sparse_rows`
@@ -338,7 +338,8 @@ def _kernel(h, phi, dphi, on, reuse, r, g, phi_out, Minv, CM, KM, spd, Vc, vptr,
                 _couple(yt, 0, k, b0, nt, n, nv, na, phi, dphi, on, r, g, spd_t, u)
                 _sparse_rows(0, nr, vptr, vcol, Vc_t, u, nt, vf, 0)
             _note(k, yt, u, vf, b0, nt, n, nu, phi_out, Ac_t, aptr, acol, W_t, window,
-                  full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, tmp)
+                  full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, tmp,
+                  False)
             _advance(yt, 0, k, nt, n, nv, na, phi, on, Minv_t, CM_t, KM_t, W_t, vf, fw, qdd,
                      onl, yt, kacc, dt, 0, ya)
             src, dst = ya, yb
@@ -363,7 +364,8 @@ def _kernel(h, phi, dphi, on, reuse, r, g, phi_out, Minv, CM, KM, spd, Vc, vptr,
             u, ul = ul, u
             vf, vfl = vfl, vf
         _note(S, yt, u, vf, b0, nt, n, nu, phi_out, Ac_t, aptr, acol, W_t, window,
-              full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, tmp)
+              full, ys, us, fs, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, tmp,
+              False)
         for c in range(nx):
             for bb in range(nt):
                 y[c, b0 + bb] = yt[c, bb]
@@ -739,10 +741,11 @@ def run_special(P, window, lanes=None) -> dict:
 COST_NUMPY = (4e-7, 8e-9, 2e-4)
 COST_GENERIC = (2e-8, 1e-9, 1.2e-6)
 COST_SPECIAL = (8e-9, 1.2e-9, 0.0)
-#: Estimated CPU seconds to compile the generic kernel, and a generated one from the
-#: length of its source, ``a + (chars / 1e4) ** b`` (8 s for one mode and a sprung mass,
-#: 40 kB of source; 23 s for five modes, 85 kB).
-COMPILE_GENERIC = 10.0
+#: Estimated CPU seconds to compile the generic kernel (18-20 s: its four-term passes are
+#: more loops than the 11 s kernel before them), and a generated one from the length of
+#: its source, ``a + (chars / 1e4) ** b`` (8 s for one mode and a sprung mass, 40 kB of
+#: source; 23 s for five modes, 85 kB).
+COMPILE_GENERIC = 20.0
 COMPILE_SPECIAL = (2.0, 1.4)
 
 #: CPU seconds lost so far on a fallback, per kernel not yet compiled (ski rental).
