@@ -29,12 +29,14 @@ batch     10,000 parameter sets (bridge frequency and mass, vehicle mass and fre
 scaling   1, 2, 5, 10 modes x 1, 2, 4 vehicles (1024 members x 2000 steps, smooth road):
           engine time per member-step, and that
           time divided by states x vehicles relative to the smallest case.
-wide      30 modes x 1 vehicle and 10 modes x 8 vehicles (512 members x 5,000 steps,
-          ``--quick`` 256 x 2,000, smooth road, summary): crossings per second of 5,000
-          steps on one core, against the flops a member-step needs (counted from the
-          layout: the coupling terms of the axles on the span, the vehicle matrices'
-          non-zeros, the modal equations and the RK4 sums) at one core's peak (two
-          4-wide FMA units, 16 flops a cycle, at the clock /proc/cpuinfo reports).
+wide      30 modes x 1 vehicle and 10 modes x 8 vehicles (modes capped at 100 Hz; 512
+          members x 5,000 steps, ``--quick`` 256 x 2,000, smooth road, summary):
+          crossings per second of 5,000 steps on one core, against the numpy engine
+          on 16 of the members (ratio and agreement) and against the flops a
+          member-step needs (counted from the layout: the coupling terms of the axles
+          on the span, the vehicle matrices' non-zeros, the modal equations and the RK4
+          sums) at one core's peak (two 4-wide FMA units, 16 flops a cycle, at the
+          clock /proc/cpuinfo reports): the fraction of peak reached.
 iri       ``vbictl.iri`` samples per second (the whole call) against ``numpy.copy`` of the
           same array, on a 10-mile track (2 MB: a copy runs from the CPU's cache) and a
           100-mile one (``--quick``: 10 miles only), with the difference from the numpy
@@ -358,15 +360,19 @@ def bench_modal(quick):
     err = np.max(np.abs(np.atleast_1d(results[1]["max_displacement"][0]) / peaks - 1))
     rate = B / c_total
     rate_eng = len(halves[1][1]) / c_eng
+    setup = (1.0 / rate - 1.0 / rate_eng) * 1e3  # CPU ms per crossing outside the engine
     return [row(name=f"modal: {B} x {problem.h.size} steps, 30 modes, 2 paths ({backend})",
-                baseline="", vbictl=f"{rate:.0f}/s (engine {rate_eng:.0f}/s)",
+                baseline=f"outside the engine {setup:.2f} ms/crossing",
+                vbictl=f"{rate:.0f}/s (engine {rate_eng:.0f}/s)",
                 ratio=float("nan"), accuracy=f"member vs single {err:.0e}",
                 target=">= 1,000 crossings/s/core", met=rate >= 1000)]
 
 
-def group_problem(B, n_modes, n_vehicles, steps=2000, seed=0):
+def group_problem(B, n_modes, n_vehicles, steps=2000, seed=0, f_max=None):
     """A B-member problem: n_modes simply supported modes, n_vehicles sprung masses 8 m
-    apart (block-diagonal vehicle model), smooth road, one speed."""
+    apart (block-diagonal vehicle model), smooth road, one speed. ``f_max``: modal
+    frequencies capped there (a deck's dense spectrum, as :func:`modal_deck`; a beam's
+    30th mode, 2,700 Hz, would make 5,000 steps unstable)."""
     rng = np.random.default_rng(seed)
     L, v = 40.0, 20.0
     offsets = 8.0 * np.arange(n_vehicles)
@@ -392,11 +398,13 @@ def group_problem(B, n_modes, n_vehicles, steps=2000, seed=0):
             accel[b][np.ix_([i], cols)] = acc
     scale = rng.uniform(0.8, 1.25, (B, 1))
     zeros = np.zeros((3, steps, 1, na))
+    K = bridge.modal_stiffness
+    if f_max is not None:
+        K = np.minimum(K, bridge.modal_mass * (2 * np.pi * f_max) ** 2)
     return _engine.EngineProblem(
         h=h, phi=phi, dphi=dphi, r=zeros, g=zeros, phi_out=bridge.mode_shapes(np.array([L / 2])),
-        M=bridge.modal_mass * scale, C=bridge.modal_damping * scale,
-        K=bridge.modal_stiffness * scale, speed=np.full(B, v), vehicle=vehicle, accel=accel,
-        W=W, y0=np.zeros((B, 2 * n_modes + nv)))
+        M=bridge.modal_mass * scale, C=bridge.modal_damping * scale, K=K * scale,
+        speed=np.full(B, v), vehicle=vehicle, accel=accel, W=W, y0=np.zeros((B, 2 * n_modes + nv)))
 
 
 def bench_scaling(quick):
@@ -432,17 +440,21 @@ def bench_scaling(quick):
 
 
 def member_step_flops(P) -> float:
-    """Floating-point operations one member-step of a summary run needs: five evaluations
-    of the derivative (four RK4 stages, one left limit), the RK4 sums and two records."""
+    """Floating-point operations one member-step of a summary run needs: four evaluations
+    of the derivative (the RK4 stages), the left limits at the end node (the contact
+    kinematics and the road forces: the rest of that derivative is not needed), the RK4
+    sums and two records."""
     n, na = P.M.shape[1], P.W.shape[1]
     nx = P.y0.shape[1]
     terms = float(np.mean(np.sum((P.phi != 0) | (P.dphi != 0), axis=(2, 3))))  # on the span
     nnz_v = int(np.sum(np.any(P.vehicle != 0, axis=0)))
     nnz_a = int(np.sum(np.any(P.accel != 0, axis=0)))
     # zc, zc_dot: 6 a term; modal force 3 a term; vehicle 2 a non-zero; M q'' + C q' + K q 5
+    nnz_f = int(np.sum(np.any(P.vehicle[:, -na:] != 0, axis=0)))  # road-force rows
     deriv = 6 * terms + 3 * terms + 2 * nnz_v + 5 * n
+    left = 6 * terms + 2 * nnz_f
     records = 2 * (2 * n * P.phi_out.shape[0] + 2 * nnz_a + 4 * na)
-    return 5 * deriv + 12 * nx + records
+    return 4 * deriv + left + 12 * nx + records
 
 
 def core_peak() -> float:
@@ -463,17 +475,26 @@ def bench_wide(quick):
     backend = _engine.resolve_backend("auto")
     rows = []
     for n, k in ((30, 1), (10, 8)):
-        P = group_problem(B, n, k, steps)
+        # modes capped at 100 Hz, as a deck's: a beam's 30th mode would make 5,000 steps
+        # unstable, and the run would time arithmetic on infinities
+        P = group_problem(B, n, k, steps, f_max=100.0)
         _engine.run(P, record="summary", backend=backend)  # compile or load
-        _, cpu, _ = timed(lambda P=P: _engine.run(P, record="summary", backend=backend),
-                          repeat=2 if quick else 3)
+        _, cpu, out = timed(lambda P=P: _engine.run(P, record="summary", backend=backend),
+                            repeat=2 if quick else 3)
+        nb = 16  # the numpy engine on a slice, scaled per member-step
+        _, c_np, ref = timed(lambda P=P: _engine.run(members(P, slice(0, nb)), backend="numpy",
+                                                     record="summary"), repeat=1)
+        err = max(float(np.max(np.abs(out[key][:nb] - ref[key])) / np.max(np.abs(ref[key])))
+                  for key in ("w_max", "contact_max", "final_state"))
         per = cpu / (B * steps)
         rate = 1.0 / (per * 5000)  # crossings of 5,000 steps per second
         limit = member_step_flops(P) / core_peak()
         rows.append(row(name=f"wide: {n} modes x {k} vehicle{'s' * (k > 1)}, 5,000 steps",
-                        baseline=f"peak: {limit * 1e9:.0f} ns/member-step",
-                        vbictl=f"{per * 1e9:.0f} ns, {rate:.0f}/s", ratio=limit / per,
-                        accuracy=f"{member_step_flops(P):.0f} flops/member-step",
+                        baseline=f"numpy {c_np / (nb * steps) * 1e9:.0f} ns/member-step",
+                        vbictl=f"{per * 1e9:.0f} ns, {rate:.0f}/s",
+                        ratio=c_np / nb / (cpu / B),
+                        accuracy=f"peak {limit * 1e9:.0f} ns ({limit / per:.0%}); "
+                                 f"vs numpy {err:.0e}",
                         target=">= 1,000 crossings/s/core", met=rate >= 1000))
     return rows
 

@@ -28,11 +28,12 @@ def assert_same(a, b, rtol):
         assert np.max(np.abs(a[key] - b[key])) <= rtol * scale, key
 
 
-def fleet_problem(B=5, n=4, n_vehicles=3, steps=600, seed=0):
+def fleet_problem(B=5, n=4, n_vehicles=3, steps=600, seed=0, one_bridge=False):
     """A B-member problem whose tables are continuous at every node but its breakpoints:
     n modes of a 20 m span, sprung masses 6 m apart entering and leaving it, a profile
     with a step under the vehicles on the span; the stage tables are taken at the nodes
-    exactly, and one-sided (1e-9 of a step off) only at the breakpoints."""
+    exactly, and one-sided (1e-9 of a step off) only at the breakpoints. The members'
+    bridges differ in mass and stiffness, or with ``one_bridge`` are one."""
     rng = np.random.default_rng(seed)
     L, start, jump = 20.0, 4.0, 13.0
     offsets = 6.0 * np.arange(n_vehicles)
@@ -60,7 +61,7 @@ def fleet_problem(B=5, n=4, n_vehicles=3, steps=600, seed=0):
             vehicle[b][np.ix_([2 * i, 2 * i + 1, nv + i], cols)] = blk
             accel[b][np.ix_([i], cols)] = acc
             W[b, i] = lm.static_load[0]
-    scale = rng.uniform(0.8, 1.25, (B, 1))
+    scale = np.ones((B, 1)) if one_bridge else rng.uniform(0.8, 1.25, (B, 1))
     return _engine.EngineProblem(
         h=h, phi=phi, dphi=dphi, r=r, g=gr, phi_out=bridge.mode_shapes(np.array([L / 2])),
         M=bridge.modal_mass * scale, C=bridge.modal_damping * scale,
@@ -89,10 +90,12 @@ def test_first_stage_reused_from_left_limits_matches_numpy(monkeypatch):
     assert_same(fresh, got, rtol=0.0)
 
 
-def test_off_span_axles_and_full_records_match_numpy():
+@pytest.mark.parametrize("one_bridge", [False, True])
+def test_off_span_axles_and_full_records_match_numpy(one_bridge):
     # most steps have one or two of the three vehicles off the span; a full record goes
-    # through the same kernel without the left limits
-    P = fleet_problem(B=3, n=5, seed=1)
+    # through the same kernel without the left limits; one bridge for all the members
+    # reads the modal parameters as scalars
+    P = fleet_problem(B=3, n=5, seed=1, one_bridge=one_bridge)
     on = _engine_numba._on_span(P)
     assert 0.2 < on.mean() < 0.8
     for record in ("summary", "full"):
