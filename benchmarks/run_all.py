@@ -51,7 +51,8 @@ dask      ``vbictl.sweep`` of 32,768 cells on a 2-worker dask ``LocalCluster`` a
 modal     a ModalBridge of 30 modes (1 to 100 Hz) on 2 paths, a deck's: half the members
           on each path (one batch per path, as vehicles on one path share its shapes),
           ~5,000 steps per crossing, summary only: crossings per second on one core, end
-          to end and in the engine; a member against its single crossing.
+          to end and in the engine (the CPU time outside it per crossing); a member
+          against its single crossing.
 remedies  machine-cuttable grinding (warm-started HiGHS against linprog restarts) and the
           bridge-aware grind of the ``vbictl assess --example`` stretch, with its LP size
           (``benchmarks/bench_remedies.py``).

@@ -640,7 +640,9 @@ def written_out(n, nv, na) -> bool:
     is scalar code, and the generic kernel, vectorised over the members of a tile, ran
     those faster (per member-step, 512 members: 10 modes x 1 vehicle 140 ns against
     158, 20 x 1 206 against 394, 10 x 2 186 against 265; but 1 x 4 272 against 98 and
-    2 x 8 359 against 293) without a 20-40 s compile per layout.
+    2 x 8 359 against 293) without a 20-40 s compile per layout. The generic kernel's
+    four-term passes (1,024 members) brought 10 x 1 to 109 ns, 1 x 4 to 170 and 2 x 8
+    to 344: the same choices still hold.
     """
     if n * na > SPECIAL_MAX_TERMS:
         return False
