@@ -79,13 +79,8 @@ def test_generic_kernel_mirrors_contact_kinematics():
     yt = rng.normal(size=(2 * n + nv, nt))
     spd = rng.uniform(5.0, 30.0, nt)
     u = np.zeros((nv + 2 * na, nt))
-    out = np.zeros((2 * n + nv + na, nt))
-    V = np.zeros((nv + na, nv + 2 * na, nt))
-    vptr = np.zeros(nv + na + 1, dtype=np.int64)
-    ones = np.ones((n, nt))
-    _engine_numba._deriv.py_func(yt, 1, 0, 0, nt, n, nv, na, phi, dphi, r, g, spd, ones,
-                                 ones, ones, V, vptr, np.zeros(0, dtype=np.int64),
-                                 np.zeros((na, nt)), out, u, np.zeros((na, nt)))
+    on = np.ones((3, 1, na), dtype=np.bool_)  # every axle on the span
+    _engine_numba._couple.py_func(yt, 1, 0, 0, nt, n, nv, na, phi, dphi, on, r, g, spd, u)
     for bb in range(nt):
         zc, zcd = contact_kinematics(r[1, 0, :, bb], g[1, 0, :, bb], phi[1, 0], dphi[1, 0],
                                      yt[:n, bb], yt[n:2 * n, bb], spd[bb])
