@@ -1,7 +1,7 @@
-"""Every vbictl benchmark in one run, printed as one table (issue 7).
+"""Every vbictl benchmark in one run, printed as one table.
 
 Each row times vbictl and a baseline in this same process and prints the ratio and the
-accuracy; the issue's target is beside it. Times are the best of a few repeats (the
+accuracy; the target set for it is beside it. Times are the best of a few repeats (the
 machine is usually shared, so the best is the least disturbed run); the batch rows also
 give CPU time, which another process's load affects less.
 
