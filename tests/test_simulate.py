@@ -562,3 +562,44 @@ def test_member_tables_of_shared_grids_equal_each_members_own():
         own_r, own_g = profile_tables(road, xs, axles)
         np.testing.assert_array_equal(r[:, :, i], own_r)
         np.testing.assert_array_equal(g[:, :, i], own_g)
+
+
+def test_spectral_radius_bound_is_a_bound_and_close_for_crossings():
+    # Any diagonal similarity keeps the eigenvalues, so the balanced Gershgorin row sum is
+    # never below the largest modulus -- random matrices of wildly scaled rows, zero rows
+    # and columns included; on coupled crossing matrices it is within 10 % of it (the
+    # given-dt check then needs no eigen-solve; measured 4-9 % on a 30-mode deck).
+    from vbictl import _engine
+    from vbictl._crossing import axle_layout
+    from vbictl.simulate import _spectral_radius_bound
+
+    rng = np.random.default_rng(11)
+    A = rng.normal(size=(500, 9, 9)) * np.exp(rng.normal(scale=4.0, size=(500, 9, 1)))
+    A[::7, 3, :] = 0.0
+    A[::5, :, 2] = 0.0
+    radius = np.max(np.abs(np.linalg.eigvals(A)), axis=-1)
+    assert np.all(_spectral_radius_bound(A) >= radius * (1 - 1e-12))
+    bridge = vb.SimplySupportedBeam.from_frequency(30.0, 3.0, mass=5e4, damping_ratio=0.02,
+                                                   n_modes=10)
+    truck = vb.examples.notes_test_truck()  # two axles, four states
+    block, _ = _engine.vehicle_block(truck.linear_model())
+    off, rho = axle_layout(truck)
+    s = rho * 12.0 - off
+    A = _engine.system_matrix(bridge.modal_mass, bridge.modal_damping, bridge.modal_stiffness,
+                              block, 25.0, bridge.mode_shapes(s),
+                              rho[:, None] * bridge.mode_slopes(s))
+    radius = np.max(np.abs(np.linalg.eigvals(A)))
+    assert radius <= _spectral_radius_bound(A) <= 1.1 * radius
+
+
+def test_a_given_dt_is_checked_against_the_exact_highest_frequency():
+    # The bound only accepts: a dt just above the exact limit is refused naming the exact
+    # frequency, one just below it is run, as when every member was eigen-solved.
+    bridge = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=5e4, n_modes=3)
+    vehicles = [vb.SprungMass.from_frequency(m, 3.0, 0.1) for m in (4e3, 8e3)]
+    limit = min(vb.time_step_limit(bridge, v, 20.0) for v in vehicles)
+    fmax = 1.0 / (8 * limit)
+    with pytest.raises(ValueError, match=f"highest coupled frequency {fmax:.4g} Hz"):
+        vb.batch_crossings(bridge, vehicles, None, 20.0, dt=1.01 * limit)
+    res = vb.batch_crossings(bridge, vehicles, None, 20.0, dt=0.99 * limit, backend="numpy")
+    assert np.all(np.isfinite(res["max_displacement"]))

@@ -151,8 +151,15 @@ def _highest_frequency(bridge, vehicle, speed) -> float:
                                       block[None], np.array([speed]))[0])
 
 
-def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds) -> np.ndarray:
-    """:func:`_highest_frequency` of every member of a batch sharing ``bridge``'s geometry."""
+def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds, dt=None) -> np.ndarray:
+    """:func:`_highest_frequency` of every member of a batch sharing ``bridge``'s geometry.
+
+    With a given ``dt``, what matters is only whether it is fine enough: an upper bound of
+    each frequency (:func:`_spectral_radius_bound`) that accepts it stands in for the
+    eigen-solves, which took 1.1 ms a member of a 30-mode deck (70 % of such a batch's
+    time outside the engine). Where the bound does not accept it, every member is solved
+    exactly, so the refusal names the true frequency.
+    """
     fmax = np.max(np.sqrt(K / M), axis=1) / (2 * np.pi)
     nx = 2 * M.shape[1] + blocks.shape[-2] - axles[0].size
     if nx > MAX_EIGEN_STATES:
@@ -161,13 +168,47 @@ def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds) -> np.ndarray:
         # implies is then refused by the size check, naming n_modes)
         return fmax
     off, rho = axles
+    systems = []
     for s_front in (-1.0, bridge.length / 2):
         s = rho * s_front - off
         A = _engine.system_matrix(M, C, K, blocks, speeds, bridge.mode_shapes(s),
                                   rho[:, None] * bridge.mode_slopes(s))
         if A.shape[-1]:
-            fmax = np.maximum(fmax, np.max(np.abs(np.linalg.eigvals(A)), axis=-1) / (2 * np.pi))
+            systems.append(A)
+    if dt is not None and systems:
+        bound = np.maximum(fmax, np.max([_spectral_radius_bound(A) for A in systems], axis=0)
+                           / (2 * np.pi))
+        if check.positive("dt", dt) <= 1.0 / (STEPS_PER_PERIOD_MIN * float(bound.max())):
+            return bound
+    for A in systems:
+        fmax = np.maximum(fmax, np.max(np.abs(np.linalg.eigvals(A)), axis=-1) / (2 * np.pi))
     return fmax
+
+
+def _spectral_radius_bound(A, sweeps: int = 2) -> np.ndarray:
+    """An upper bound of the eigenvalue moduli of each matrix of ``A`` (``(..., nx, nx)``).
+
+    Every eigenvalue of ``A`` is one of ``D^-1 A D`` for any invertible diagonal ``D``, so
+    its modulus is at most that matrix's largest absolute row sum (Gershgorin). ``D``
+    balances each state's row against its column (Osborne's iteration, state by state,
+    vectorised over the matrices): a mode's ``[[0, 1], [-w^2, -2 zeta w]]`` block becomes
+    ``[[0, w], [-w, -2 zeta w]]``, whose row sums are ``w (1 + 2 zeta)``, so the bound is
+    close to the highest frequency -- and whatever ``D`` the sweeps reach, it is a bound.
+    """
+    nx = A.shape[-1]
+    off = np.abs(A).reshape(-1, nx, nx)
+    diag = np.diagonal(off, axis1=-2, axis2=-1).copy()
+    idx = np.arange(nx)
+    off[:, idx, idx] = 0.0
+    d = np.ones(off.shape[:-1])
+    for _ in range(sweeps):
+        for i in range(nx):
+            row = np.einsum("bj,bj->b", off[:, i, :], d) / d[:, i]
+            col = np.einsum("bj,bj->b", off[:, :, i], 1.0 / d) * d[:, i]
+            both = (row > 0) & (col > 0)
+            d[both, i] *= np.sqrt(row[both] / col[both])
+    bound = diag + np.einsum("bij,bj->bi", off, d) / d
+    return np.max(bound, axis=-1).reshape(A.shape[:-2])
 
 
 def time_step_limit(bridge: Bridge, vehicle: Vehicle, speed: float) -> float:
@@ -886,7 +927,7 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     V = np.stack([blk[0] for blk in blocks])
     # The shared position step serves the member that needs the finest one: its
     # default step, or the user's dt, checked against the highest frequency of all.
-    freqs = _highest_frequencies(ref_b, axle_layout(ref_v), M, C, K, V, speeds)
+    freqs = _highest_frequencies(ref_b, axle_layout(ref_v), M, C, K, V, speeds, dt)
     if dt is None:
         h_max = float(np.min(speeds * _dt_from_frequency(freqs, None)))
     else:
