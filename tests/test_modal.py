@@ -143,6 +143,85 @@ def test_paths_views_batches_and_output_points():
     assert mid.daf() > 1.0
 
 
+def two_lane_deck():
+    """A 20 m deck of two modes, the same half sine along both lanes: bending at 4 Hz (the
+    lanes in phase) and torsion at 6 Hz (in opposition); a girder under each lane."""
+    L = 20.0
+    s = np.linspace(0.0, L, 41)
+    sine, dsine = np.sin(np.pi * s / L), np.pi / L * np.cos(np.pi * s / L)
+    lanes = np.stack([np.stack([sine, sine], -1), np.stack([sine, -sine], -1)])
+    slopes = np.stack([np.stack([dsine, dsine], -1), np.stack([dsine, -dsine], -1)])
+    return ModalBridge([4.0, 6.0], s, lanes, slopes=slopes, modal_mass=[5e5, 3e5],
+                       damping_ratio=0.02, paths=["lane 1", "lane 2"],
+                       response_points={"g1 mid": [1.0, 1.0], "g2 mid": [1.0, -1.0]})
+
+
+def test_vehicles_on_two_lanes_at_once_superpose():
+    # Moving forces do not interact: two on two lanes at once (on_paths) are the sum of
+    # each alone on its lane, to rounding (measured 1e-15 of the peak; 1e-12 allowed).
+    deck = two_lane_deck()
+    F1, F2 = vb.MovingForce(1e5), vb.MovingForce(6e4)
+    both = deck.on_paths(["lane 1", "lane 2"])
+    assert both.axle_paths == (0, 1) and both.on_path("lane 2").axle_paths is None
+    kw = dict(bridge_start=2.0, dt=2e-3)
+    r = vb.crossing_response(both, vb.VehicleGroup([F1, F2], offsets=[0.0, 3.0]), None,
+                             20.0, **kw)
+    a = vb.crossing_response(deck.on_path("lane 1"), vb.VehicleGroup([F1], offsets=[0.0]),
+                             None, 20.0, duration=r.time[-1], **kw)
+    b = vb.crossing_response(deck.on_path("lane 2"), vb.VehicleGroup([F2], offsets=[3.0]),
+                             None, 20.0, duration=r.time[-1], **kw)
+    assert r.time.size == a.time.size == b.time.size
+    peak = np.max(np.abs(r.displacement))
+    assert np.max(np.abs(r.displacement - a.displacement - b.displacement)) <= 1e-12 * peak
+    # the force on lane 2 deflects the girder under it more than the far one (torsion)
+    assert np.max(np.abs(b.displacement[:, 1])) > 1.5 * np.max(np.abs(b.displacement[:, 0]))
+
+
+def test_two_lanes_batch_equals_single_crossings_and_refusals():
+    deck = two_lane_deck()
+    both = deck.on_paths(["lane 1", "lane 2"])
+    trucks = vb.VehicleGroup([vb.SprungMass.from_frequency(8e3, 3.0, 0.1),
+                              vb.SprungMass.from_frequency(5e3, 2.0, 0.1)], offsets=[0.0, 2.0])
+    speeds = [15.0, 20.0]
+    # one time step per speed on the shared grid: the batch's position step is h = v dt
+    res = [vb.batch_crossings(both, trucks, None, [v], bridge_start=1.0, dt=1e-3)
+           for v in speeds]
+    for k, v in enumerate(speeds):
+        one = vb.crossing_response(both, trucks, None, v, bridge_start=1.0, dt=1e-3)
+        np.testing.assert_allclose(res[k]["max_displacement"][0],
+                                   np.max(np.abs(one.displacement), axis=0), rtol=1e-9)
+    # a station says no path, the FE static influence is per path, columns are per axle
+    with pytest.raises(ValueError, match="named response points"):
+        vb.crossing_response(both, trucks, None, 20.0, output_points=[10.0])
+    with pytest.raises(ValueError, match="static='beam' of a bridge with one path per axle"):
+        both.influence([5.0, 5.0], "g1 mid", static="beam")
+    with pytest.raises(ValueError, match=r"one column per axle, shape \(\.\.\., 2\)"):
+        both.mode_shapes(np.linspace(0.0, 20.0, 5))
+    with pytest.raises(ValueError, match="path must be"):
+        deck.on_paths(["lane 1", "lane 3"])
+    with pytest.raises(ValueError, match="axle_paths must be a sequence"):
+        deck.on_paths("lane 1")
+
+
+@pytest.mark.slow
+def test_two_lanes_against_the_python_control_reference():
+    # Two sprung masses 2 m apart on two lanes, coupled through the deck: the fast engine
+    # at its default step against the python-control path (16 s: hence slow); measured
+    # 1.9e-6 of the peak, 1e-5 allowed as for one path (test_python_control_reference_...).
+    both = two_lane_deck().on_paths(["lane 1", "lane 2"])
+    trucks = vb.VehicleGroup([vb.SprungMass.from_frequency(8e3, 3.0, 0.1),
+                              vb.SprungMass.from_frequency(5e3, 2.0, 0.1)], offsets=[0.0, 2.0])
+    fast = vb.crossing_response(both, trucks, None, 20.0, bridge_start=1.0)
+    ref = vb.crossing_response(both, trucks, None, 20.0, bridge_start=1.0, method="reference")
+    peak = np.max(np.abs(ref.displacement))
+    assert np.max(np.abs(fast.displacement - ref.displacement)) <= 1e-5 * peak
+    # the contact force jumps where the first truck leaves the span (the slope term):
+    # there the engine gives the right limit and the reference may give the left one
+    err = np.minimum(np.abs(fast.contact_force - ref.contact_force),
+                     np.abs(fast.contact_force_left - ref.contact_force))
+    assert np.max(err) < 1e-6 * ref.max_contact_force
+
+
 def test_normalisation_convention_and_invariance():
     # Shapes come in any scaling with their modal masses: scaling a mode by c and its mass
     # by c^2 is the same bridge. vbictl rescales to peak 1 (first clear value positive).
@@ -559,7 +638,7 @@ def test_the_guide_page_runs(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     blocks = re.findall(r"^```python\n(.*?)^```", page.read_text(encoding="utf-8"),
                         flags=re.S | re.M)
-    assert len(blocks) == 4
+    assert len(blocks) == 5
     _opensees()
     ns: dict = {"__name__": "guide"}
     with warnings.catch_warnings():
@@ -573,6 +652,10 @@ def test_the_guide_page_runs(tmp_path, monkeypatch):
                 assert d[0] > 1 and ns["r"].output_points.tolist()[0] == "girder 1 midspan"
                 peaks = -ns["r"].displacement.min(axis=0)
                 assert peaks[0] > peaks[1]  # lane 1 loads girder 1 more than girder 4
+            if "on_paths" in code:  # a second truck in lane 2 loads girder 4 more
+                peaks = -ns["r"].displacement.min(axis=0)
+                peaks2 = -ns["r2"].displacement.min(axis=0)
+                assert peaks2[1] > 1.5 * peaks[1]
             if "notes_grillage_100ft" in code:
                 peaks = -ns["r"].displacement.min(axis=0)
                 assert peaks[0] > peaks[1] > peaks[2]

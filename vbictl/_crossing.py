@@ -378,7 +378,8 @@ def signal_labels(bridge, vehicle, pts):
 
 def check_shared_geometry(bridges, vehicles, n_states):
     ref_b, ref_v = bridges[0], vehicles[0]
-    probe = np.linspace(0, ref_b.length, 7)
+    # a column per axle: a ModalBridge with one path per axle (on_paths) takes no other
+    probe = np.repeat(np.linspace(0, ref_b.length, 7)[:, None], ref_v.n_axles, axis=1)
     ref_shape = ref_b.mode_shapes(probe)
     # Sine and lumped shapes follow from the length and mode count alone.
     by_length = isinstance(ref_b, (SimplySupportedBeam, LumpedBridge))

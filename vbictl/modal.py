@@ -131,6 +131,9 @@ class ModalBridge(Bridge):
         Names of the paths; default ``"path 0"``, ``"path 1"``...
     path : int or str, optional
         The path this bridge is viewed on (index or name); default the first.
+    axle_paths : sequence of int or str, optional
+        One path per axle of the crossing vehicle instead (vehicles in several lanes at
+        once; see :meth:`on_paths`); ``path`` is then the first axle's.
     name : str, optional
         The system's name (python-control's; default a generic ``sys[k]``).
 
@@ -182,7 +185,7 @@ class ModalBridge(Bridge):
                  response_stations: Mapping[str, float] | None = None,
                  static_influence: Mapping[str, ArrayLike] | None = None,
                  paths: Sequence[str] | None = None, path: int | str = 0, *,
-                 name: str | None = None):
+                 axle_paths: Sequence[int | str] | None = None, name: str | None = None):
         f = check.finite_array("frequencies", frequencies, ndim=1, min_size=1)
         for j, fj in enumerate(f):
             check.positive(f"frequencies[{j}] (Hz)", fj)
@@ -237,6 +240,14 @@ class ModalBridge(Bridge):
         self.modal_stiffness = self.modal_mass * (2 * np.pi * f) ** 2
         self.paths = names
         self.path = self._path_index(path)
+        if axle_paths is None:
+            self.axle_paths = None
+        else:
+            if isinstance(axle_paths, (str, int, np.integer)) or not len(axle_paths):
+                raise ValueError("axle_paths must be a sequence of one path (index or name) "
+                                 f"per axle, at least one; got {axle_paths!r}")
+            self.axle_paths = tuple(self._path_index(q) for q in axle_paths)
+            self.path = self.axle_paths[0]
         self._h = np.diff(st)
         self._response_names = r_names
         self._response_index = {key: i for i, key in enumerate(r_names)}
@@ -347,16 +358,71 @@ class ModalBridge(Bridge):
         0.5
         """
         index = self._path_index(path)
-        return self if index == self.path else self.replace(path=index)
+        if index == self.path and self.axle_paths is None:
+            return self
+        return self.replace(path=index, axle_paths=None)
+
+    def on_paths(self, axle_paths: Sequence[int | str]) -> ModalBridge:
+        """The same bridge with each axle of the crossing vehicle on its own path.
+
+        For vehicles side by side or in several lanes: a
+        :class:`~vbictl.VehicleGroup`'s axles, in its order (each member's axles in
+        turn), each load the modes through the shapes of its path. The crossing reads
+        every axle's road from the one profile given, and its deflections at named
+        response points (a path station would not say which path).
+
+        Parameters
+        ----------
+        axle_paths : sequence of int or str
+            One path (index or name) per axle of the vehicle that will cross.
+
+        Returns
+        -------
+        ModalBridge
+            Same modes; ``mode_shapes(s)`` takes span stations with one column per axle,
+            ``(..., n_axles)``, each on its axle's path.
+
+        Examples
+        --------
+        Two trucks of two axles each, side by side in lanes 1 and 2:
+
+        >>> import numpy as np
+        >>> s = np.array([0.0, 5.0, 10.0])
+        >>> deck = ModalBridge([3.0], s, [[[0], [1.0], [0]], [[0], [0.5], [0]]],
+        ...                    paths=["lane 1", "lane 2"], response_points={"mid": [1.0]})
+        >>> both = deck.on_paths(["lane 1", "lane 1", "lane 2", "lane 2"])
+        >>> both.mode_shapes([5.0, 5.0, 5.0, 5.0])[:, 0].tolist()
+        [1.0, 1.0, 0.5, 0.5]
+        """
+        return self.replace(axle_paths=axle_paths)
 
     # -- the Bridge interface ---------------------------------------------------------------
     def mode_shapes(self, s: ArrayLike) -> np.ndarray:
-        return _hermite_field(self.stations, self._h, self.length, s, self.shapes[self.path],
-                              self.slopes[self.path], deriv=False)
+        return self._field(s, deriv=False)
 
     def mode_slopes(self, s: ArrayLike) -> np.ndarray:
-        return _hermite_field(self.stations, self._h, self.length, s, self.shapes[self.path],
-                              self.slopes[self.path], deriv=True)
+        return self._field(s, deriv=True)
+
+    def _field(self, s, deriv):
+        """The shapes (or slopes) at span stations ``s``: of the path, or with one path per
+        axle (:meth:`on_paths`), column ``i`` of ``s`` on axle ``i``'s path."""
+        if self.axle_paths is None:
+            return _hermite_field(self.stations, self._h, self.length, s,
+                                  self.shapes[self.path], self.slopes[self.path], deriv=deriv)
+        s = np.asarray(s, dtype=float)
+        na = len(self.axle_paths)
+        if s.ndim == 0 or s.shape[-1] != na:
+            raise ValueError(
+                f"this bridge has one path per axle ({na} axles on "
+                f"{[self.paths[q] for q in self.axle_paths]}): its mode shapes take span "
+                f"stations with one column per axle, shape (..., {na}); got shape {s.shape}")
+        out = np.empty(s.shape + (self.n_modes,))
+        for q in sorted(set(self.axle_paths)):
+            cols = [i for i, p in enumerate(self.axle_paths) if p == q]
+            out[..., cols, :] = _hermite_field(self.stations, self._h, self.length,
+                                               s[..., cols], self.shapes[q], self.slopes[q],
+                                               deriv=deriv)
+        return out
 
     @property
     def output_points(self) -> np.ndarray:
@@ -402,6 +468,7 @@ class ModalBridge(Bridge):
         if points is None:
             points = self.output_points
         if not self._is_named(points):
+            self._no_stations_on_several_paths(points)
             return super().check_output_points(points)
         names = np.atleast_1d(np.asarray(points, dtype=str))
         if names.ndim != 1 or names.size == 0:
@@ -431,11 +498,20 @@ class ModalBridge(Bridge):
         [[0.8]]
         """
         if not self._is_named(points):
+            self._no_stations_on_several_paths(points)
             return super().output_shapes(points)
         names = np.asarray(points, dtype=str)
         idx = np.array([self._known_point("output_points", str(k)) for k in names.ravel()],
                        dtype=int)
         return self._response_shapes[idx].reshape(names.shape + (self.n_modes,))
+
+    def _no_stations_on_several_paths(self, points) -> None:
+        if self.axle_paths is not None:
+            raise ValueError(
+                "output_points: a bridge with one path per axle (on_paths) reads deflections "
+                "at named response points -- a span station does not say on which path; "
+                f"got {np.asarray(points).tolist()!r}, response points: "
+                f"{list(self._response_names) or 'none (give the bridge response_points)'}")
 
     def output_station(self, point: float | int | str) -> float | None:
         """Station of an output point: itself, or a response point's ``response_stations``
@@ -496,6 +572,10 @@ class ModalBridge(Bridge):
         check.choice("static", static, ("model", "beam"))
         if static == "model":
             return super().influence(load_at, at, static)
+        if self.axle_paths is not None:
+            raise ValueError("static='beam' of a bridge with one path per axle (on_paths) is "
+                             "not available: the FE static_influence is per path; use "
+                             "static='model', or each path alone (on_path)")
         load_at = np.asarray(load_at, dtype=float)
         if not self._is_named(at):
             raise ValueError("static='beam' of a ModalBridge is the FE static influence of its "
@@ -517,8 +597,10 @@ class ModalBridge(Bridge):
 
     def __repr__(self) -> str:
         return (f"ModalBridge(n_modes={self.n_modes}, length={self.length:.6g}, "
-                f"paths={list(self.paths)}, path={self.path_name!r}, "
-                f"response_points={list(self._response_names)})")
+                f"paths={list(self.paths)}, "
+                + (f"path={self.path_name!r}, " if self.axle_paths is None else
+                   f"axle_paths={[self.paths[q] for q in self.axle_paths]}, ")
+                + f"response_points={list(self._response_names)})")
 
     # -- modal tables -----------------------------------------------------------------------
     def to_table(self, file: str | os.PathLike) -> Path:
