@@ -13,7 +13,7 @@ Private, in the simulation layer, below :mod:`vbictl.simulate` (the public face)
 - **the** contact kinematics (:func:`contact_kinematics`), DESIGN.md 2, used by the
   numpy engine's stage, the start state, the left limits and :func:`vbictl.interconnect`.
   The numba kernels write the same sums out as loops (:mod:`vbictl._engine_numba`
-  says where); ``tests/test_engine.py`` checks them against this function.
+  says where); ``tests/test_crossing.py`` checks them against this function.
 
 Names without a leading underscore are this module's interface to the rest of the
 package (``__all__``); it imports nothing from the layers above it.
@@ -139,11 +139,20 @@ def breakpoints(bridge, profiles, axles, bridge_start, x_end):
     return np.concatenate([np.atleast_1d(p) for p in pts])
 
 
-def stage_positions(x) -> np.ndarray:
-    """(3, S) front-axle stations of the RK4 stages: start+, middle, end-."""
+def stage_positions(x, breaks) -> np.ndarray:
+    """(3, S) front-axle stations of the RK4 stages: start, middle, end.
+
+    At a node on a breakpoint (``breaks``; the first and last node always) the stages
+    read one-sided limits, ``1e-9 h`` inside the step; elsewhere the node itself, so a
+    step's end tables equal the next step's start tables and the compiled kernels reuse
+    the left limits they computed there as the next first stage.
+    """
     h = np.diff(x)
-    delta = 1e-9 * h  # one-sided limits at the nodes, which sit on breakpoints
-    return np.stack([x[:-1] + delta, x[:-1] + 0.5 * h, x[1:] - delta])
+    kink = np.isin(x, breaks)
+    kink[[0, -1]] = True
+    delta = 1e-9 * h
+    return np.stack([x[:-1] + np.where(kink[:-1], delta, 0.0), x[:-1] + 0.5 * h,
+                     x[1:] - np.where(kink[1:], delta, 0.0)])
 
 
 def check_coverage(profile, axles, x_end):
@@ -233,7 +242,7 @@ def geometry(bridge, vehicle, profiles, bridge_start, x_end, h_max, output_point
     n_profiles = len(profiles) if isinstance(profiles, list) else 1
     check_size(bridge, vehicle, x_end, h_max, points.size, members, n_profiles, full)
     x = position_grid(x_end, h_max, points)
-    xs = stage_positions(x)
+    xs = stage_positions(x, points)
     s = rho * xs[..., None] - off - bridge_start  # (3, S, na)
     # d(phi)/d(reference travel): the engine multiplies by v for the convective term
     phi, dphi = bridge.mode_shapes(s), rho[:, None] * bridge.mode_slopes(s)
