@@ -311,17 +311,22 @@ def test_batch_equals_single_runs():
         assert np.allclose(res["final_state"][i], one.final_state, rtol=1e-9, atol=1e-15)
 
 
-@pytest.mark.parametrize("vehicle_kind, n_modes", [("sprung", 1), ("truck", 3)])
-def test_batch_static_references_equal_the_single_ones(vehicle_kind, n_modes):
-    # batch_crossings takes every member's static reference at once: a closed form for
-    # one axle and one mode, else BLAS products in blocks of members (150 members
-    # cross a block boundary). Each must equal static_reference of that member alone.
+@pytest.mark.parametrize("vehicle_kind, n_modes", [("sprung", 1), ("sprung", 30),
+                                                   ("truck", 3), ("truck", 30)])
+@pytest.mark.parametrize("bridges_kind", ["own", "three"])
+def test_batch_static_references_equal_the_single_ones(vehicle_kind, n_modes, bridges_kind):
+    # batch_crossings takes every member's static reference at once: one influence line
+    # per axle for each distinct bridge (every member its own, or three shared by 150),
+    # scaled for one axle, else BLAS products in blocks of members (150 members cross a
+    # block boundary). Each must equal static_reference of that member alone.
     from vbictl.simulate import _static_references, static_reference
 
     rng = np.random.default_rng(4)
     B, L = 150, 25.0
-    bridges = [vb.SimplySupportedBeam.from_frequency(L, f, mass=m, n_modes=n_modes)
-               for f, m in zip(rng.uniform(2, 6, B), rng.uniform(5e4, 2e5, B))]
+    n_bridges = B if bridges_kind == "own" else 3
+    distinct = [vb.SimplySupportedBeam.from_frequency(L, f, mass=m, n_modes=n_modes)
+                for f, m in zip(rng.uniform(2, 6, n_bridges), rng.uniform(5e4, 2e5, n_bridges))]
+    bridges = [distinct[i % n_bridges] for i in range(B)]
     if vehicle_kind == "sprung":
         vehicles = [vb.SprungMass.from_frequency(m, 3.0, 0.1) for m in rng.uniform(5e3, 3e4, B)]
     else:

@@ -157,27 +157,33 @@ def _static_references(bridges, vehicles, loads, K, static, pts) -> np.ndarray:
     """``(B, n_out)`` static references of a batch sharing its geometry.
 
     With ``"model"`` the influence is ``sum_j phi_j(s) phi_j(at) / K_j`` and the
-    shapes are shared, so every member is one matrix product; ``"beam"`` asks
-    each bridge for its own elastic solution.
+    shapes are shared: for each distinct row of modal stiffnesses (one, when the
+    batch shares its bridge) a unit load on each axle has one influence line, and a
+    member's static deflection is its axle loads times those lines -- ``n_axles``
+    products a position, not ``n_axles x n_modes``. ``"beam"`` asks each bridge for
+    its own elastic solution.
     """
     if static == "beam":
         return np.array([[static_reference(b, v, static, p) for p in pts]
                          for b, v in zip(bridges, vehicles)])
     ref_b, axles = bridges[0], axle_layout(vehicles[0])
-    B = len(bridges)
-    out = np.empty((B, len(pts)))
-    per_member = (loads[:, :, None] / K[:, None, :]).reshape(B, -1)
+    stiffness, which = np.unique(K, axis=0, return_inverse=True)
+    which = which.reshape(-1)
+    groups = [np.flatnonzero(which == u) for u in range(stiffness.shape[0])]
+    out = np.empty((len(bridges), len(pts)))
     for k, at in enumerate(pts):
         s = _static_positions(ref_b.length, axles, ref_b.output_station(at))
-        # (P, na n)
-        shapes = (ref_b.mode_shapes(s) * ref_b.output_shapes(at)).reshape(s.shape[0], -1)
-        if shapes.shape[1] == 1:  # one axle, one mode: the peak of the one shape
-            out[:, k] = np.abs(per_member[:, 0]) * np.max(np.abs(shapes))
-            continue
-        # w[b, p] = sum_a sum_j shapes[p, a, j] loads[b, a] / K[b, j]: BLAS products in
-        # blocks of members small enough for the (members, positions) block to stay in cache
-        step = max(1, 2 ** 18 // shapes.shape[0])
-        for b0 in range(0, B, step):
-            w = per_member[b0:b0 + step] @ shapes.T
-            out[b0:b0 + step, k] = np.max(np.abs(w), axis=1)
+        shapes = ref_b.mode_shapes(s) * ref_b.output_shapes(at)  # (P, na, n)
+        lines = shapes @ (1.0 / stiffness).T  # (P, na, U): a unit load on each axle
+        for u, members in enumerate(groups):
+            line = lines[:, :, u]
+            if line.shape[1] == 1:  # one axle: the peak of its one line, scaled
+                out[members, k] = np.abs(loads[members, 0]) * np.max(np.abs(line))
+                continue
+            # w[b, p] = sum_a loads[b, a] line[p, a]: blocks of members small enough for
+            # the (members, positions) block to stay in cache
+            step = max(1, 2 ** 18 // line.shape[0])
+            for b0 in range(0, members.size, step):
+                rows = members[b0:b0 + step]
+                out[rows, k] = np.max(np.abs(loads[rows] @ line.T), axis=1)
     return out
