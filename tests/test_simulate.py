@@ -352,6 +352,22 @@ def test_batch_with_a_profile_per_member():
         assert res["max_displacement"][i] == pytest.approx(one.max_displacement, rel=1e-10)
 
 
+def test_batch_of_a_two_axle_truck_with_a_profile_per_member():
+    # per-member road tables of a vehicle with several axles (they once broadcast the axles'
+    # speed ratios against the members and failed for any batch but one of n_axles members)
+    bridge = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=5e4, n_modes=2)
+    truck = vb.TwoAxleTruck(1e4, 8e4, 5.0, 2.5, 4e5, 1e4, 4e5, 1e4)
+    profiles = [vb.iso8608_profile(40.0, 0.05, road_class="B", seed=s, start=-6.0)
+                for s in range(3)]
+    res = vb.batch_crossings(bridge, truck, profiles, 20.0, bridge_start=8.0, dt=1 / 400)
+    for i, p in enumerate(profiles):
+        one = vb.crossing_response(bridge, truck, p, 20.0, bridge_start=8.0, dt=1 / 400)
+        assert res["max_displacement"][i] == pytest.approx(one.max_displacement, rel=1e-10)
+        # per axle in the batch; the single crossing's is the largest of them
+        assert np.max(res["max_contact_force"][i]) == pytest.approx(one.max_contact_force,
+                                                                    rel=1e-10)
+
+
 def test_lift_off_is_reported():
     bridge = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=5e4)
     veh = vb.SprungMass.from_frequency(2e3, 3.0, 0.05)
@@ -555,13 +571,16 @@ def test_lift_off_warns_once_per_call():
 
 
 def test_member_tables_of_shared_grids_equal_each_members_own():
-    # profiles on one sample grid are interpolated together: the same values as one by one
+    # profiles on one sample grid are interpolated together: the same values as one by one,
+    # bit for bit, with each axle's own speed ratio (an array per axle, as axle_layout
+    # gives, once broadcast against the members) and across the fill's blocks (24,000
+    # stage points of 6 members: five blocks)
     from vbictl._crossing import member_tables, profile_tables
 
     roads = [vb.iso8608_profile(30.0, 0.1, road_class="B", seed=k) for k in range(3)]
     roads += [None, roads[1].shift(0.3), vb.iso8608_profile(31.0, 0.2, road_class="C", seed=9)]
-    xs = np.sort(np.random.default_rng(0).uniform(5.0, 25.0, (3, 40)), axis=1)
-    axles = (np.array([0.0, 4.0]), 1.0)
+    xs = np.sort(np.random.default_rng(0).uniform(5.0, 25.0, (3, 4000)), axis=1)
+    axles = (np.array([0.0, 4.0]), np.array([1.0, 0.98]))
     r, g = member_tables(roads, xs, axles)
     for i, road in enumerate(roads):
         own_r, own_g = profile_tables(road, xs, axles)

@@ -181,7 +181,12 @@ def member_tables(profiles, xs, axles):
     own profile. Profiles on one sample grid (start, spacing, length: a Monte Carlo's
     realisations) share the interval lookup, done once for the group, and are
     interpolated together -- the same arithmetic on each sample, so the same values. The
-    arrays are views of members-last storage, the layout the compiled kernels read."""
+    arrays are views of members-last storage, the layout the compiled kernels read.
+
+    The tables are filled in blocks of stage points whose ``(points, members)`` work
+    arrays stay in the cache: whole-table temporaries (five of 140 MB for 512 members
+    at 5,760 steps) made this 70 % of a Monte Carlo chunk's time outside the engine.
+    """
     off, rho = axles
     r = np.zeros(xs.shape + (off.size, len(profiles)))
     g = np.zeros_like(r)
@@ -190,14 +195,26 @@ def member_tables(profiles, xs, axles):
         if p is not None:  # a smooth road: zeros
             groups.setdefault((p.start, p.dx, len(p)), []).append(i)
     axle = rho * xs[..., None] - off  # (3, S, na)
+    ratio = np.broadcast_to(rho, axle.shape).reshape(-1)  # each stage point's axle's
+    r_rows, g_rows = r.reshape(-1, r.shape[-1]), g.reshape(-1, g.shape[-1])
+    block = max(1, 2 ** 15 // max(1, len(profiles)))
     for idx in groups.values():
         first = profiles[idx[0]]
         k, frac = first._interval(axle, "elevation_at")
+        k, frac = k.reshape(-1), frac.reshape(-1)
         e = np.stack([profiles[i].elevation for i in idx], axis=1)  # (samples, members)
-        ek = e[k]
+        rise = np.diff(e, axis=0)  # e[k + 1] - e[k], as Profile.elevation_at forms it
         where = idx if len(idx) < len(profiles) else slice(None)
-        r[..., where] = ek + frac[..., None] * (e[k + 1] - ek)
-        g[..., where] = rho * (np.diff(e, axis=0) / first.dx)[k]
+        for p0 in range(0, k.size, block):
+            sl = slice(p0, p0 + block)
+            kb = k[sl]
+            step = rise[kb]
+            level = e[kb]
+            level += frac[sl, None] * step
+            r_rows[sl, where] = level
+            step /= first.dx
+            step *= ratio[sl, None]
+            g_rows[sl, where] = step
     return np.swapaxes(r, -1, -2), np.swapaxes(g, -1, -2)
 
 
