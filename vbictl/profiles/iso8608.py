@@ -195,8 +195,11 @@ def _rng(seed) -> np.random.Generator:
 
 
 #: Bytes of spectral coefficients synthesised by one inverse FFT call (a block of
-#: realisations); bounds the memory of :func:`_realisations` whatever their number.
-SYNTHESIS_BYTES = 32 << 20
+#: realisations): a few MB, so that the block's coefficients stay in the cache between
+#: being formed and transformed; it also bounds :func:`_realisations`' memory whatever
+#: the number of realisations (32 MB blocks ran 1.8x slower, the time going to page
+#: faults and memory traffic, not to the FFT).
+SYNTHESIS_BYTES = 4 << 20
 
 
 @functools.lru_cache(maxsize=64)
@@ -229,28 +232,32 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
     (at 1 in spacing about one in seven): their phase factors alone are computed, and with
     ``draw_all=False`` (generators that are not used afterwards) only the phases up to the
     last of them are drawn -- the first values of a longer draw. The inverse FFTs run as
-    a few batched calls of at most :data:`SYNTHESIS_BYTES` of coefficients.
+    batched calls of at most :data:`SYNTHESIS_BYTES` of coefficients, in one buffer that
+    is zero outside the band once and overwritten inside it for each block.
     """
     m, amplitude = _amplitudes(n_samples, dx, gd, waviness, band, n0)
     size = amplitude.size
     used = np.flatnonzero(amplitude)
     # the Nyquist harmonic's sign needs the last phase when it carries power
     draw = size if draw_all or amplitude[-1] != 0 else (int(used[-1]) + 1 if used.size else 0)
+    inner = used[used < size - 1]
+    # the inverse FFT's 1/m (and the real part's 1/2) undone in the amplitudes
+    scaled, nyquist = amplitude[inner] * (m / 2), amplitude[-1] * (m / 2)
     out = np.empty((len(rngs), n_samples))
-    block = max(1, SYNTHESIS_BYTES // (16 * size))
+    block = max(1, min(len(rngs), SYNTHESIS_BYTES // (16 * size)))
+    coef = np.zeros((block, size), dtype=complex)
+    phases = np.empty((block, draw))
     for b0 in range(0, len(rngs), block):
         group = rngs[b0:b0 + block]
-        phases = np.empty((len(group), draw))
+        g = len(group)
         for row, rng in zip(phases, group):
             row[:] = rng.uniform(0.0, 2 * np.pi, size=draw)
-        coef = np.zeros((len(group), size), dtype=complex)
-        inner = used[used < size - 1]
-        coef[:, inner] = amplitude[inner] * np.exp(1j * phases[:, inner])
-        if amplitude[-1] != 0:
+        coef[:g, inner] = scaled * np.exp(1j * phases[:g, inner])
+        if nyquist != 0:
             # The Nyquist harmonic cos(pi j + phi) = cos(phi) (-1)^j: give it its power with
             # a real coefficient so that the variance stays the band integral.
-            coef[:, -1] = np.where(phases[:, -1] < np.pi, amplitude[-1], -amplitude[-1])
-        out[b0:b0 + len(group)] = fft.irfft(coef * (m / 2), n=m, axis=-1)[:, :n_samples]
+            coef[:g, -1] = np.where(phases[:g, -1] < np.pi, nyquist, -nyquist)
+        out[b0:b0 + g] = fft.irfft(coef[:g], n=m, axis=-1)[:, :n_samples]
     return out
 
 
