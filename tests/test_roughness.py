@@ -130,6 +130,31 @@ def test_lanes_join_into_the_single_recursion(grade):
 
 
 @needs_numba
+@pytest.mark.parametrize("tracks", [1, 7, 9])
+def test_short_tracks_filtered_side_by_side_equal_each_alone(tracks):
+    # Tracks shorter than two warm-ups run one to a lane, eight a call (the last call's
+    # spare lanes refilter a track and flush nothing): every track's segment sums equal,
+    # bit for bit, its own one-lane recursion (the kernel has no fast-math, so a lane's
+    # arithmetic does not depend on its position), and the recursion of the reference.
+    from vbictl.profiles import _iri_numba
+
+    dx, n = 0.05, 3000
+    base = round(0.25 / dx)
+    assert _iri_numba.layout(n - base, _iri_numba._prepared(dx, base)[2])[0] == 1
+    rng = np.random.default_rng(12)
+    zs = [np.cumsum(rng.normal(0, 1e-3, n)) for _ in range(tracks)]
+    x0s = [np.array([s, 0.0, s, 0.0]) for s in
+           ((z[round(11.0 / dx)] - z[0]) / 11.0 for z in zs)]
+    cuts = [0, 100, 1234, n - base]
+    got = _iri_numba.sums_many(zs, x0s, base, dx, cuts)
+    for z, x0, row in zip(zs, x0s, got, strict=True):
+        np.testing.assert_array_equal(row, _iri_numba.sums(z, x0, base, dx, cuts))
+        ref = reference_slopes(z, dx)
+        want = [ref[a:b].sum() for a, b in zip(cuts[:-1], cuts[1:])]
+        np.testing.assert_allclose(row, want, rtol=1e-12)
+
+
+@needs_numba
 def test_lane_layout_invariants():
     from vbictl.profiles._iri_numba import LANES, layout
 

@@ -100,9 +100,12 @@ def _gen_source(lanes: int, write: bool) -> str:
 def _kernel(lanes: int, write: bool):
     key = (lanes, write)
     if key not in _KERNELS:
+        # no fast-math: a track's recursion gives the same bits in whichever lane it runs
+        # (sums_many puts tracks side by side), which fused or reordered operations, chosen
+        # by the vectorizer lane group by lane group, did not (1e-15 apart)
         _KERNELS[key] = compile_generated(
             _gen_source(lanes, write),
-            label=f"vbictl.profiles._iri_numba (lanes={lanes}, write={write})")
+            label=f"vbictl.profiles._iri_numba (lanes={lanes}, write={write})", fastmath=False)
     return _KERNELS[key]
 
 
@@ -192,6 +195,44 @@ def sums(z, x0, base, dx, cuts) -> np.ndarray:
         _kernel(lanes, False)(z, base, coef, w0, np.array(starts, np.int64), T, ev_i, ev_lane,
                               ev_slot, out)
     return out
+
+
+def sums_many(zs, x0s, base, dx, cuts) -> np.ndarray:
+    """:func:`sums` of tracks of one length, ``(tracks, len(cuts) - 1)``.
+
+    A track that :func:`layout` runs as one lane (up to about ``2 warm`` steps: the
+    profiles of a crossing, a Monte Carlo's roads) is one lane of the kernel here, eight
+    tracks a call, on the tracks laid end to end: each lane does the arithmetic of the
+    one-lane recursion and its sums reach only its own track's slots, without a call (and
+    its set-up, several times the filtering of a short track) per track. One track runs
+    in the same kernel (its spare lanes filter it again and flush nothing), so a track's
+    sums do not depend on how many were filtered with it. Longer tracks fill the lanes
+    alone, one call each (:func:`sums`).
+    """
+    coef, to_w, warm = _prepared(dx, base)
+    n = zs[0].size
+    lanes, T, starts, counted = layout(n - base, warm)
+    if lanes != 1:
+        return np.vstack([sums(zt, xt, base, dx, cuts) for zt, xt in zip(zs, x0s, strict=True)])
+    z = np.ascontiguousarray(np.concatenate(zs), dtype=float)
+    pieces = len(cuts) - 1
+    ev_i, _, ev_slot = _events(starts, counted, cuts)  # the one lane's events, in order
+    out = np.zeros(len(zs) * pieces)
+    # lane 0 starts from the true state; each row summed on its own, not by a BLAS product
+    # whose rounding can depend on how many rows it is given
+    w0 = np.ascontiguousarray((np.asarray(x0s, dtype=float)[:, None, :] * to_w).sum(axis=-1))
+    kernel = _kernel(LANES, False)
+    with slp_vectorized():
+        for t0 in range(0, len(zs), LANES):
+            real = list(range(t0, min(t0 + LANES, len(zs))))
+            tracks = real + [t0] * (LANES - len(real))
+            ev = sorted(((i, j, t * pieces + slot if slot >= 0 else -1)
+                         for j, t in enumerate(real) for i, slot in zip(ev_i, ev_slot)),
+                        key=lambda e: e[0])  # stable: each track's events keep their order
+            ev = np.array(ev, dtype=np.int64).reshape(-1, 3)
+            kernel(z, base, coef, w0[tracks], np.array(tracks, np.int64) * n, T,
+                   ev[:, 0].copy(), ev[:, 1].copy(), ev[:, 2].copy(), out)
+    return out.reshape(len(zs), pieces)
 
 
 def slopes(z, x0, base, dx) -> np.ndarray:

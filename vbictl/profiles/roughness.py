@@ -314,8 +314,7 @@ class _Run:
         """Sums over the steps ``[cuts[p], cuts[p + 1])``, shape (tracks, len(cuts) - 1)."""
         kernel = self._compiled()
         if kernel is not None:
-            return np.vstack([kernel.sums(zt, xt, self.base, self.dx, cuts)
-                              for zt, xt in zip(self.z, self.x0, strict=True)])
+            return kernel.sums_many(self.z, self.x0, self.base, self.dx, cuts)
         cuts = np.asarray(cuts, dtype=np.int64)
         return np.add.reduceat(self.slopes()[:, :cuts[-1]], cuts[:-1], axis=1)
 
