@@ -84,6 +84,8 @@ STEPS_PER_PERIOD_DEFAULT = 50
 STEPS_PER_PERIOD_MIN = 8
 #: Above this many coupled states the highest frequency is the bridge's own (no eigen-solve).
 MAX_EIGEN_STATES = 1000
+#: Members whose coupled matrices the given-dt bound forms at once (:func:`_highest_frequencies`).
+BOUND_BLOCK = 256
 #: The most memory (bytes) the per-member profile tables of one engine run may take; a
 #: batch of members with their own profiles runs in groups that fit.
 TABLE_BYTES = 256 << 20
@@ -167,20 +169,29 @@ def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds, dt=None) -> np.
         # so many are the bridge's own, far above the vehicle's, so fmax stands (the grid it
         # implies is then refused by the size check, naming n_modes)
         return fmax
+    if nx == 0:
+        return fmax
     off, rho = axles
-    systems = []
-    for s_front in (-1.0, bridge.length / 2):
-        s = rho * s_front - off
-        A = _engine.system_matrix(M, C, K, blocks, speeds, bridge.mode_shapes(s),
-                                  rho[:, None] * bridge.mode_slopes(s))
-        if A.shape[-1]:
-            systems.append(A)
-    if dt is not None and systems:
-        bound = np.maximum(fmax, np.max([_spectral_radius_bound(A) for A in systems], axis=0)
-                           / (2 * np.pi))
+    shapes = [(bridge.mode_shapes(s), rho[:, None] * bridge.mode_slopes(s))
+              for s in (rho * s_front - off for s_front in (-1.0, bridge.length / 2))]
+
+    def systems(members):
+        return [_engine.system_matrix(M[members], C[members], K[members], blocks[members],
+                                      speeds[members], phi, dphi) for phi, dphi in shapes]
+
+    B = M.shape[0]
+    if dt is not None:
+        # blocks of members whose (members, nx, nx) matrices stay in the cache: the whole
+        # batch's at once (30 MB a position for 1,000 members of a 30-mode deck) ran 2x slower
+        bound = np.empty(B)
+        for b0 in range(0, B, BOUND_BLOCK):
+            members = slice(b0, b0 + BOUND_BLOCK)
+            bound[members] = np.max([_spectral_radius_bound(A) for A in systems(members)],
+                                    axis=0)
+        bound = np.maximum(fmax, bound / (2 * np.pi))
         if check.positive("dt", dt) <= 1.0 / (STEPS_PER_PERIOD_MIN * float(bound.max())):
             return bound
-    for A in systems:
+    for A in systems(slice(None)):
         fmax = np.maximum(fmax, np.max(np.abs(np.linalg.eigvals(A)), axis=-1) / (2 * np.pi))
     return fmax
 
@@ -200,11 +211,12 @@ def _spectral_radius_bound(A, sweeps: int = 2) -> np.ndarray:
     diag = np.diagonal(off, axis1=-2, axis2=-1).copy()
     idx = np.arange(nx)
     off[:, idx, idx] = 0.0
+    columns = np.ascontiguousarray(np.swapaxes(off, 1, 2))  # read column i contiguously
     d = np.ones(off.shape[:-1])
     for _ in range(sweeps):
         for i in range(nx):
             row = np.einsum("bj,bj->b", off[:, i, :], d) / d[:, i]
-            col = np.einsum("bj,bj->b", off[:, :, i], 1.0 / d) * d[:, i]
+            col = np.einsum("bj,bj->b", columns[:, i, :], 1.0 / d) * d[:, i]
             both = (row > 0) & (col > 0)
             d[both, i] *= np.sqrt(row[both] / col[both])
     bound = diag + np.einsum("bij,bj->bi", off, d) / d
