@@ -543,10 +543,23 @@ def bench_studies(quick):
     finally:
         _engine.run = original
     _, c_eng, _ = timed(lambda: [original(p, **kw) for p, kw in problems], repeat=2)
+    # the floor of the per-seed contract (each sample is iso8608_profile of its own seed
+    # sequence): the engine plus the synthesis of the realisations, phases and inverse FFTs
+    from vbictl.profiles.iso8608 import _iso8608_profiles
+
+    def synthesis():
+        seeds = [np.random.default_rng([1, k, 2000]) for k in range(n)]
+        return _iso8608_profiles(scenario._length(scenario), scenario.profile_dx, seeds,
+                                 [None] * n, gd0=1e-4, waviness=scenario.waviness,
+                                 draw_all=False)
+
+    _, c_syn, _ = timed(synthesis, repeat=2)
     steps = problems[0][0].h.size
     return [row(name=f"studies: monte_carlo {n} x {steps} steps, a profile each",
                 baseline=f"engine alone {n / c_eng:.0f}/s", vbictl=f"{n / c_mc:.0f}/s",
-                ratio=c_eng / c_mc, accuracy="end to end, CPU",
+                ratio=c_eng / c_mc,
+                accuracy=f"end to end, CPU; engine + synthesis {n / (c_eng + c_syn):.0f}/s "
+                         f"({(c_eng + c_syn) / c_mc:.2f}x)",
                 target="within 1.3x of the engine", met=c_mc <= 1.3 * c_eng)]
 
 
