@@ -388,9 +388,8 @@ def _run_chunk(scenario, cells, options) -> dict:
         spectra = _crossed_spectra([p for p, _ in distinct.values()], lo, hi)
         for (_, idx), value, spectrum in zip(distinct.values(), values, spectra):
             out["profile_iri"][idx] = value
-            for i in idx:
-                out["critical_power"][i] = _power_at(spectrum,
-                                                     members[i][0].frequencies[0] / members[i][3])
+            out["critical_power"][idx] = _power_at(
+                spectrum, np.array([members[i][0].frequencies[0] / members[i][3] for i in idx]))
     return out
 
 
@@ -401,14 +400,19 @@ def _crossed_spectra(profiles, lo, hi) -> list:
     return _profile_psds(roads) if len(roads[0]) >= 32 else [None] * len(roads)
 
 
-def _power_at(spectrum, n) -> float:
-    """The PSD at ``n`` (cycles/m), NaN outside the resolved band."""
+def _power_at(spectrum, n: np.ndarray) -> np.ndarray:
+    """The PSD at each of ``n`` (cycles/m), NaN outside the resolved band: as
+    :meth:`~vbictl.ProfileSpectrum.at`, its logarithms taken once for all of ``n`` (its
+    checks, per value, were most of a Monte Carlo sample's time in this metric)."""
+    power = np.full(n.shape, np.nan)
     if spectrum is None:
-        return math.nan
+        return power
     keep = (spectrum.n > 0) & (spectrum.psd > 0)
-    if not keep.any() or not spectrum.n[keep][0] <= n <= spectrum.n[keep][-1]:
-        return math.nan
-    return float(spectrum.at(n))
+    nk, pk = spectrum.n[keep], spectrum.psd[keep]
+    inside = (nk[0] <= n) & (n <= nk[-1]) if nk.size >= 2 else np.zeros(n.shape, bool)
+    if inside.any():
+        power[inside] = np.exp(np.interp(np.log(n[inside]), np.log(nk), np.log(pk)))
+    return power
 
 
 def _run_cells(scenario, cells, options, *, chunk_size, client, checkpoint, show_progress,
