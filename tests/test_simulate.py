@@ -616,6 +616,44 @@ def test_spectral_radius_bound_is_a_bound_and_close_for_crossings():
     assert radius <= _spectral_radius_bound(A) <= 1.1 * radius
 
 
+def test_off_the_span_the_coupled_moduli_are_the_uncoupled_ones():
+    # Off the span the coupled matrix is block-diagonal: its largest modulus, in closed form
+    # for the modes (underdamped, overdamped, a rigid-body mode) and solved for the vehicle,
+    # equals an eigen-solve of the whole matrix; and the highest frequencies of a batch
+    # (dt=None: exact) equal eigen-solves of both positions' full matrices.
+    from vbictl import _engine
+    from vbictl._crossing import axle_layout
+    from vbictl.simulate import _highest_frequencies, _uncoupled_radius
+
+    M = np.array([[2.0, 1.0, 3.0, 1.0]])
+    K = np.array([[50.0, 4.0, 0.0, 900.0]])
+    C = np.array([[0.4, 5.0, 0.3, 1.0]])  # mode 2 overdamped, mode 3 rigid
+    truck = vb.examples.notes_test_truck()
+    block, _ = _engine.vehicle_block(truck.linear_model())
+    nv = block.shape[0] - 1
+    A = _engine.system_matrix(M, C, K, block[None], np.array([20.0]), np.zeros((1, 4)),
+                              np.zeros((1, 4)))
+    want = np.max(np.abs(np.linalg.eigvals(A)), axis=-1)
+    np.testing.assert_allclose(_uncoupled_radius(M, C, K, block[None, :nv, :nv]), want,
+                               rtol=1e-12)
+    bridge = vb.SimplySupportedBeam.from_frequency(30.0, 3.0, mass=5e4, damping_ratio=0.02,
+                                                   n_modes=6)
+    trucks = [vb.TwoAxleTruck(m, 8 * m, 5.0, 2.5, 4e5, 1e4, 4e5, 1e4) for m in (1e4, 2.5e4)]
+    blocks = np.stack([_engine.vehicle_block(t.linear_model())[0] for t in trucks])
+    off, rho = axle_layout(trucks[0])
+    Ms, Cs, Ks = (np.stack([a, a]) for a in (bridge.modal_mass, bridge.modal_damping,
+                                             bridge.modal_stiffness))
+    speeds = np.array([20.0, 25.0])
+    got = _highest_frequencies(bridge, (off, rho), Ms, Cs, Ks, blocks, speeds)
+    exact = np.max(np.sqrt(Ks / Ms), axis=1)
+    for s_front in (-1.0, bridge.length / 2):
+        s = rho * s_front - off
+        A = _engine.system_matrix(Ms, Cs, Ks, blocks, speeds, bridge.mode_shapes(s),
+                                  rho[:, None] * bridge.mode_slopes(s))
+        exact = np.maximum(exact, np.max(np.abs(np.linalg.eigvals(A)), axis=-1))
+    np.testing.assert_allclose(got, exact / (2 * np.pi), rtol=1e-12)
+
+
 def test_a_given_dt_is_checked_against_the_exact_highest_frequency():
     # The bound only accepts: a dt just above the exact limit is refused naming the exact
     # frequency, one just below it is run, as when every member was eigen-solved.

@@ -174,26 +174,49 @@ def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds, dt=None) -> np.
     off, rho = axles
     shapes = [(bridge.mode_shapes(s), rho[:, None] * bridge.mode_slopes(s))
               for s in (rho * s_front - off for s_front in (-1.0, bridge.length / 2))]
+    # Off the span (every shape value zero: the first position) the coupled matrix is
+    # block-diagonal -- each mode's [[0, 1], [-K/M, -C/M]] and the vehicle on a rigid road
+    # -- so its moduli are exact and cheap (_uncoupled_radius); only the others are formed.
+    coupled = [(phi, dphi) for phi, dphi in shapes if np.any(phi) or np.any(dphi)]
+    nv = nx - 2 * M.shape[1]
+    radius = (_uncoupled_radius(M, C, K, blocks[:, :nv, :nv]) if len(coupled) < len(shapes)
+              else np.zeros(M.shape[0]))
 
     def systems(members):
         return [_engine.system_matrix(M[members], C[members], K[members], blocks[members],
-                                      speeds[members], phi, dphi) for phi, dphi in shapes]
+                                      speeds[members], phi, dphi) for phi, dphi in coupled]
 
-    B = M.shape[0]
     if dt is not None:
-        # blocks of members whose (members, nx, nx) matrices stay in the cache: the whole
+        # the bound's matrices in blocks of members that stay in the cache: the whole
         # batch's at once (30 MB a position for 1,000 members of a 30-mode deck) ran 2x slower
-        bound = np.empty(B)
-        for b0 in range(0, B, BOUND_BLOCK):
+        bound = radius.copy()
+        for b0 in range(0, M.shape[0] if coupled else 0, BOUND_BLOCK):
             members = slice(b0, b0 + BOUND_BLOCK)
-            bound[members] = np.max([_spectral_radius_bound(A) for A in systems(members)],
+            bound[members] = np.max([bound[members]]
+                                    + [_spectral_radius_bound(A) for A in systems(members)],
                                     axis=0)
         bound = np.maximum(fmax, bound / (2 * np.pi))
         if check.positive("dt", dt) <= 1.0 / (STEPS_PER_PERIOD_MIN * float(bound.max())):
             return bound
+    fmax = np.maximum(fmax, radius / (2 * np.pi))
     for A in systems(slice(None)):
         fmax = np.maximum(fmax, np.max(np.abs(np.linalg.eigvals(A)), axis=-1) / (2 * np.pi))
     return fmax
+
+
+def _uncoupled_radius(M, C, K, vehicle_A) -> np.ndarray:
+    """Largest eigenvalue modulus of each member's bridge modes and vehicle, uncoupled.
+
+    A mode's ``lam^2 + (C/M) lam + K/M = 0`` has moduli ``sqrt(K/M)`` when underdamped, else
+    ``C/2M + sqrt((C/2M)^2 - K/M)``; the vehicle's (on a rigid road: its ``A``) are solved.
+    """
+    c, k = C / (2 * M), K / M
+    disc = c * c - k
+    modes = np.where(disc < 0, np.sqrt(k), c + np.sqrt(np.maximum(disc, 0.0)))
+    radius = np.max(modes, axis=1, initial=0.0)
+    if vehicle_A.shape[-1]:
+        radius = np.maximum(radius, np.max(np.abs(np.linalg.eigvals(vehicle_A)), axis=-1))
+    return radius
 
 
 def _spectral_radius_bound(A, sweeps: int = 2) -> np.ndarray:
