@@ -59,7 +59,7 @@ from . import _validation as check
 from ._crossing import check_start
 from ._format import span_text, spec_label
 from ._validation import ParameterError, literal
-from .bridges import Bridge
+from .bridges import STATIC_CONVENTIONS, Bridge
 from .metrics import AASHTO_IM, DAF_SENSES, static_reference
 from .profiles import (
     Profile,
@@ -83,6 +83,9 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
 
     from numpy.typing import ArrayLike
+
+    from .bridges import StaticConvention
+    from .metrics import DafSense
 
 __all__ = [
     "AASHTO_IM",
@@ -402,7 +405,7 @@ class Assessment:
     vehicles: dict
     speeds: np.ndarray
     bridge_start: float
-    static: str
+    static: StaticConvention
     window: object
     tracks: list
     crossings: object
@@ -958,9 +961,9 @@ class _Run:
     speeds: np.ndarray
     bridge_start: float
     vehicle_start: float | None
-    static: str
+    static: StaticConvention
     window: object
-    sense: str
+    sense: DafSense
     segment_length: float
     continuous_iri_base: float
     straightedges: list
@@ -1079,8 +1082,8 @@ def _assess_track(name: str, p: Profile, run: _Run, notes: list, bar, *,
 
 def assess(profile: Profile | Sequence[Profile], bridge: Bridge,
            vehicles: Vehicle | Sequence[Vehicle] | dict[str, Vehicle], speeds: ArrayLike, *,
-           bridge_start: float = 100 * ft, static: str = "model",
-           window: None | str | tuple[float, float] = None, sense: str = "down",
+           bridge_start: float = 100 * ft, static: StaticConvention = "model",
+           window: None | str | tuple[float, float] = None, sense: DafSense = "down",
            segment_length: float = 0.1 * mile, continuous_iri_base: float = 25 * ft,
            straightedges: Sequence[tuple[float, float]] = DEFAULT_STRAIGHTEDGES,
            stopband_margin: float = STOPBAND_MARGIN, remedies: bool = True,
@@ -1172,7 +1175,7 @@ def assess(profile: Profile | Sequence[Profile], bridge: Bridge,
         raise ValueError(f"speeds must be > 0 m/s (at least one), got {v.tolist()}")
     v = np.unique(v)
     bridge_start = check.nonnegative("bridge_start", bridge_start)
-    check.choice("static", static, ("model", "beam"))
+    check.choice("static", static, STATIC_CONVENTIONS)
     check_start(start)
     check.choice("sense", sense, DAF_SENSES)
     segment_length = check.positive("segment_length", segment_length)

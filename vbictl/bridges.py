@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import functools
 import warnings
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Literal, get_args
 
 import control as ct
 import numpy as np
@@ -25,6 +25,12 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
 
     from numpy.typing import ArrayLike
+
+#: The static references a DAF can divide by: ``"model"``, the same modes loaded
+#: quasi-statically; ``"beam"``, the bridge's own elastic solution (see
+#: :meth:`vbictl.CrossingResponse.static_displacement`).
+StaticConvention = Literal["model", "beam"]
+STATIC_CONVENTIONS: tuple[str, ...] = get_args(StaticConvention)
 
 __all__ = ["Bridge", "ContinuousBeam", "LumpedBridge", "SimplySupportedBeam",
            "beam_from_midspan_stiffness"]
@@ -232,7 +238,8 @@ class Bridge(LTIModel):
                         + indexed("deflection", pts.size)),
             "states": [f"eta[{j}]" for j in idx] + [f"eta_dot[{j}]" for j in idx]}
 
-    def influence(self, load_at: ArrayLike, at: ArrayLike, static: str = "model") -> np.ndarray:
+    def influence(self, load_at: ArrayLike, at: ArrayLike,
+                  static: StaticConvention = "model") -> np.ndarray:
         """Static downward deflection at ``at`` per unit downward load at ``load_at`` (m/N).
 
         ``static="model"`` uses the modal model itself (``sum_j phi_j phi_j / K_j``),
@@ -241,7 +248,7 @@ class Bridge(LTIModel):
         ``load_at`` are span stations; ``at`` output points (stations of a line
         bridge). Broadcasts ``load_at`` against ``at``.
         """
-        check.choice("static", static, ("model", "beam"))
+        check.choice("static", static, STATIC_CONVENTIONS)
         if static == "beam":
             return self._beam_influence(np.asarray(load_at, float), np.asarray(at, float))
         phi_load = self.mode_shapes(load_at)
@@ -259,7 +266,7 @@ class Bridge(LTIModel):
         return args
 
     def static_deflection(self, load: float | ArrayLike, load_at: ArrayLike | None = None,
-                          at: ArrayLike | None = None, static: str = "model"):
+                          at: ArrayLike | None = None, static: StaticConvention = "model"):
         """Static downward deflection (m) at ``at`` under a downward point ``load`` (N) at
         ``load_at``.
 

@@ -25,7 +25,7 @@ import pandas as pd
 import scipy.optimize
 
 from . import _validation as check
-from .bridges import Bridge, ContinuousBeam, LumpedBridge, SimplySupportedBeam
+from .bridges import STATIC_CONVENTIONS, Bridge, ContinuousBeam, LumpedBridge, SimplySupportedBeam
 from .metrics import _window_mask, static_reference
 from .simulate import CrossingResponse, _LiftOffLog, crossing_response, default_time_step
 
@@ -34,6 +34,8 @@ if TYPE_CHECKING:
 
     from numpy.typing import ArrayLike
 
+    from .bridges import StaticConvention
+    from .metrics import DafSense
     from .profiles import Profile
     from .simulate import CrossingResponse
     from .vehicles import Vehicle
@@ -246,8 +248,9 @@ def calibrate(bridge: Bridge, vehicle: Vehicle | None = None, profile: Profile |
               parameters: Sequence[str] = ("stiffness_factor",), *,
               cases: Sequence[dict] | None = None, test: float | Sequence[dict] | None = None,
               seed: int | None = None, bounds: dict[str, tuple[float, float]] | None = None,
-              hold: str = "frequency", static: str = "model", fixed_static: bool = False,
-              window: None | str | tuple[float, float] = None, point: int = 0, sense: str = "down",
+              hold: str = "frequency", static: StaticConvention = "model",
+              fixed_static: bool = False, window: None | str | tuple[float, float] = None,
+              point: int = 0, sense: DafSense = "down",
               bridge_start: float = 0.0, until: Literal["exit", "profile_end"] | float = "exit",
               dt: float | None = None, scan_points: int = 9, xtol: float = 1e-8,
               min_sensitivity: float = 0.2) -> CalibrationResult:
@@ -426,12 +429,12 @@ def calibrate(bridge: Bridge, vehicle: Vehicle | None = None, profile: Profile |
         for c in all_cases:
             c.static = static_value
     elif fixed_static:
-        check.choice("static", static, ("model", "beam"))
+        check.choice("static", static, STATIC_CONVENTIONS)
         at = float(np.atleast_1d(bridge.output_points)[point])
         for c in all_cases:
             c.static = static_reference(bridge, c.vehicle, static, at)
     else:
-        check.choice("static", static, ("model", "beam"))
+        check.choice("static", static, STATIC_CONVENTIONS)
         for c in all_cases:
             c.static = static
 

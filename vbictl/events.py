@@ -36,6 +36,8 @@ from .vehicles import Vehicle, VehicleGroup, _vehicle_list
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
+    from .bridges import StaticConvention
+    from .metrics import DafSense
     from .profiles import Profile
 
     # annotations only: a road (none, a Profile or samples) and a window of the span
@@ -344,8 +346,8 @@ class DecoupledResponse:
 
         return decoupled_plot(self, *args, **kwargs)
 
-    def comparison(self, static: Literal["model", "beam"] | float = "model", window: Window = None,
-                   point: int = 0, *, sense: str = "down") -> pd.DataFrame:
+    def comparison(self, static: StaticConvention | float = "model", window: Window = None,
+                   point: int = 0, *, sense: DafSense = "down") -> pd.DataFrame:
         """The notes' table: bridge response to each contact force against the full model.
 
         Parameters
@@ -539,8 +541,8 @@ class SequenceResponse:
         """The bridge state when the last event ends."""
         return self.crossings[-1].final_bridge_state
 
-    def daf(self, static: Literal["model", "beam"] | float = "model", window: Window = None,
-            point: int | Literal["all", "max"] = 0, *, sense: str = "down") -> np.ndarray:
+    def daf(self, static: StaticConvention | float = "model", window: Window = None,
+            point: int | Literal["all", "max"] = 0, *, sense: DafSense = "down") -> np.ndarray:
         """Each event's DAF (see :meth:`CrossingResponse.daf`)."""
         return np.array([c.daf(static, window, point, sense=sense) for c in self.crossings])
 
@@ -550,8 +552,8 @@ class SequenceResponse:
 
         return sequence_plot(self, *args, **kwargs)
 
-    def summary(self, static: Literal["model", "beam"] | float = "model", window: Window = None,
-                point: int = 0, *, sense: str = "down") -> pd.DataFrame:
+    def summary(self, static: StaticConvention | float = "model", window: Window = None,
+                point: int = 0, *, sense: DafSense = "down") -> pd.DataFrame:
         """One row per event: vehicle, speed, start time, initial bridge deflection
         (at the output point), maximum deflection and DAF (``static``, ``window``,
         ``point`` and ``sense`` as in :meth:`CrossingResponse.daf`)."""

@@ -13,12 +13,13 @@ and runs nothing.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal, get_args
 
 import numpy as np
 
 from . import _validation as check
 from ._crossing import axle_layout
+from .bridges import STATIC_CONVENTIONS, StaticConvention
 
 if TYPE_CHECKING:
     from .bridges import Bridge
@@ -42,7 +43,8 @@ DAF_WINDOWS = {"span": (0.0, 1.0), "notes-0.55L": (0.0, 0.55), "notes-0.9L": (0.
 
 
 #: The senses of a DAF's peak (see :meth:`vbictl.CrossingResponse.daf`).
-DAF_SENSES = ("down", "up", "abs")
+DafSense = Literal["down", "up", "abs"]
+DAF_SENSES: tuple[str, ...] = get_args(DafSense)
 
 
 def _check_point(point, n, named=True):
@@ -112,7 +114,8 @@ def _nonzero_static(value, at, bridge):
     return value
 
 
-def static_reference(bridge: Bridge, vehicle: Vehicle, static: str, at: float) -> float:
+def static_reference(bridge: Bridge, vehicle: Vehicle, static: StaticConvention,
+                     at: float) -> float:
     """Largest static deflection magnitude (m) at span station ``at`` as the vehicle's
     axle loads move across, by the ``"model"`` or ``"beam"`` convention.
 
@@ -132,7 +135,7 @@ def static_reference(bridge: Bridge, vehicle: Vehicle, static: str, at: float) -
     >>> round(static_reference(b, vb.MovingForce(1e4), "beam", 5.0) * 1e3, 4)  # P L^3/48 EI
     2.0833
     """
-    check.choice("static", static, ("model", "beam"))
+    check.choice("static", static, STATIC_CONVENTIONS)
     s = _static_positions(bridge.length, axle_layout(vehicle), bridge.output_station(at))
     w = np.sum(vehicle.linear_model().static_load * bridge.influence(s, at, static=static),
                axis=1)

@@ -48,13 +48,15 @@ import numpy as np
 import scipy.interpolate
 
 from . import _validation as check
-from .bridges import Bridge, _damping_ratios, _hermite_field, _rayleigh_damping
+from .bridges import STATIC_CONVENTIONS, Bridge, _damping_ratios, _hermite_field, _rayleigh_damping
 
 if TYPE_CHECKING:
     import os
     from collections.abc import Mapping, Sequence
 
     from numpy.typing import ArrayLike
+
+    from .bridges import StaticConvention
 
 __all__ = ["ModalBridge"]
 
@@ -538,7 +540,8 @@ class ModalBridge(Bridge):
             return self.response_stations.get(key)
         return float(point)
 
-    def influence(self, load_at: ArrayLike, at: ArrayLike, static: str = "model") -> np.ndarray:
+    def influence(self, load_at: ArrayLike, at: ArrayLike,
+                  static: StaticConvention = "model") -> np.ndarray:
         """Static downward deflection at output point(s) ``at`` per unit downward load at
         station(s) ``load_at`` of this path (m/N).
 
@@ -569,7 +572,7 @@ class ModalBridge(Bridge):
         >>> round(float(model), 12), float(deck.influence(5.0, "mid", "beam"))
         (1.0, 3e-06)
         """
-        check.choice("static", static, ("model", "beam"))
+        check.choice("static", static, STATIC_CONVENTIONS)
         if static == "model":
             return super().influence(load_at, at, static)
         if self.axle_paths is not None:

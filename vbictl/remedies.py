@@ -44,7 +44,7 @@ from scipy import sparse
 
 from . import _validation as check
 from ._linear_crossing import CrossingOperator
-from .bridges import Bridge
+from .bridges import STATIC_CONVENTIONS, Bridge
 from .metrics import AASHTO_DAF, AASHTO_IM, DAF_SENSES, static_reference
 from .profiles import Profile, iri
 from .profiles.grinding import (
@@ -65,6 +65,9 @@ if TYPE_CHECKING:
     from collections.abc import Sequence
 
     from numpy.typing import ArrayLike
+
+    from .bridges import StaticConvention
+    from .metrics import DafSense
 
 __all__ = ["AASHTO_DAF", "AASHTO_IM", "BridgeGrindResult", "grind_for_bridge", "named_vehicles"]
 
@@ -167,7 +170,7 @@ class BridgeGrindResult:
     best_achievable: float | None
     cases: object
     machine: GrindingMachine
-    static: str
+    static: StaticConvention
     window: object
     specs: list
     iri_original: float
@@ -175,7 +178,7 @@ class BridgeGrindResult:
     bridge_start: float = 0.0
     bridge_length: float = 0.0
     lp: dict = field(default_factory=dict)
-    sense: str = "down"
+    sense: DafSense = "down"
 
     @property
     def worst_daf(self) -> float:
@@ -224,7 +227,7 @@ class _Case:
     nodes: np.ndarray       # window nodes
     load: np.ndarray        # (na,) static axle loads
     base: dict              # the response on the original profile
-    sense: str = "down"     # of the DAF (see CrossingResponse.daf)
+    sense: DafSense = "down"     # of the DAF (see CrossingResponse.daf)
     written: set = field(default_factory=set)
 
     def ratios(self, out) -> np.ndarray:
@@ -354,7 +357,7 @@ class _BridgeRows:
 def grind_for_bridge(profile: Profile, bridge: Bridge,
                      vehicles: Vehicle | Sequence[Vehicle] | dict[str, Vehicle],
                      speeds: ArrayLike, *, bridge_start: float, target: float | None = None,
-                     reduction: float | None = None, static: str = "model",
+                     reduction: float | None = None, static: StaticConvention = "model",
                      window: None | str | tuple[float, float] = None,
                      machine: GrindingMachine | None = None,
                      spec: tuple[float, float] | Sequence[tuple[float, float]] | None = None,
@@ -362,7 +365,7 @@ def grind_for_bridge(profile: Profile, bridge: Bridge,
                      until: Literal["exit", "profile_end"] | float = "exit",
                      dt: float | None = None,
                      start: Literal["slope", "rest", "equilibrium"] | ArrayLike = "slope",
-                     sense: str = "down", show_progress: bool | None = False
+                     sense: DafSense = "down", show_progress: bool | None = False
                      ) -> BridgeGrindResult:
     """The least grinding that keeps every vehicle's DAF at or under a target.
 
@@ -451,7 +454,7 @@ def grind_for_bridge(profile: Profile, bridge: Bridge,
     if v.size == 0 or np.any(v <= 0):
         raise ValueError(f"speeds must be > 0 m/s (at least one), got {v.tolist()}")
     bridge_start = check.real("bridge_start", bridge_start)
-    check.choice("static", static, ("model", "beam"))
+    check.choice("static", static, STATIC_CONVENTIONS)
     check.choice("sense", sense, DAF_SENSES)
     if machine is None:
         machine = DEFAULT_MACHINE

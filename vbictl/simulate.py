@@ -51,6 +51,7 @@ from ._crossing import (
 )
 from .metrics import (
     DAF_SENSES,
+    STATIC_CONVENTIONS,
     _check_point,
     _nonzero_static,
     _sensed_peak,
@@ -63,7 +64,7 @@ from .metrics import (
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
-    from .bridges import Bridge
+    from .bridges import Bridge, StaticConvention
     from .profiles import Profile
     from .vehicles import Vehicle
 
@@ -554,7 +555,7 @@ class CrossingResponse(ct.TimeResponseData):
         """Whether any contact force went negative (see :class:`LiftOffWarning`)."""
         return bool(self.lift_off_indices.size)
 
-    def static_displacement(self, static: str = "model", point: int = 0) -> float:
+    def static_displacement(self, static: StaticConvention = "model", point: int = 0) -> float:
         """Largest static deflection (m, magnitude) at output point ``point`` under the
         vehicle's axle loads over all positions on the span.
 
@@ -569,7 +570,7 @@ class CrossingResponse(ct.TimeResponseData):
         """``point`` checked: an index of the output points (no negative wrap-around)."""
         return _check_point(point, self.output_points.size, named=False)
 
-    def daf(self, static: Literal["model", "beam"] | float | ArrayLike | CrossingResponse = "model",
+    def daf(self, static: StaticConvention | float | ArrayLike | CrossingResponse = "model",
             window: None | str | tuple[float, float] = None,
             point: int | Literal["all", "max"] = 0, *,
             sense: Literal["down", "up", "abs"] = "down"):
@@ -1009,7 +1010,7 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     else:
         step = max(1, int(TABLE_BYTES // (48 * xs.shape[1] * axles[0].size)))
     if isinstance(static, str):
-        check.choice("static", static, ("model", "beam"))
+        check.choice("static", static, STATIC_CONVENTIONS)
         statics = _nonzero_static(_static_references(bridge_list, vehicle_list, W, K,
                                                      static, pts), pts, ref_b)
     else:

@@ -51,7 +51,7 @@ import xarray as xr
 
 from . import _validation as check
 from ._backend import resolve_backend
-from .bridges import SimplySupportedBeam
+from .bridges import STATIC_CONVENTIONS, SimplySupportedBeam
 from .metrics import AASHTO_IM, DAF_SENSES
 from .profiles import Profile
 from .profiles.spectral import _profile_psds
@@ -65,7 +65,8 @@ if TYPE_CHECKING:
 
     from numpy.typing import ArrayLike
 
-    from .bridges import Bridge
+    from .bridges import Bridge, StaticConvention
+    from .metrics import DafSense
     from .vehicles import Vehicle
 
 __all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "DafSpeedMap", "Scenario", "daf_vs_speed",
@@ -486,8 +487,8 @@ def _check_scenario(scenario, names):
     return scenario
 
 
-def sweep(grid: dict, scenario: Scenario | None = None, *, static: str = "model",
-          window: None | str | tuple[float, float] = None, sense: str = "down",
+def sweep(grid: dict, scenario: Scenario | None = None, *, static: StaticConvention = "model",
+          window: None | str | tuple[float, float] = None, sense: DafSense = "down",
           dt: float | None = None, chunk_size: int | None = None, client: object | None = None,
           checkpoint: str | os.PathLike | None = None, show_progress: bool | None = None
           ) -> xr.Dataset:
@@ -531,7 +532,7 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: str = "model"
     True
     """
     scenario = _check_scenario(scenario, grid)
-    check.choice("static", static, ("model", "beam"))
+    check.choice("static", static, STATIC_CONVENTIONS)
     check.choice("sense", sense, DAF_SENSES)
     names = list(grid)
     values = [np.atleast_1d(np.asarray(grid[n])) for n in names]
@@ -612,8 +613,8 @@ class _Checkpoint:
 def monte_carlo(n_samples: int, scenario: Scenario | None = None, *,
                 vary: Sequence[Literal["phase", "offset"]] = ("phase",),
                 offset_range: tuple[float, float] | None = None, seed: int | None = None,
-                static: str = "model", window: None | str | tuple[float, float] = None,
-                sense: str = "down", dt: float | None = None, chunk_size: int | None = None,
+                static: StaticConvention = "model", window: None | str | tuple[float, float] = None,
+                sense: DafSense = "down", dt: float | None = None, chunk_size: int | None = None,
                 client: object | None = None, checkpoint: str | os.PathLike | None = None,
                 show_progress: bool | None = None) -> xr.Dataset:
     """Random phases and/or random profile positions for a given IRI and waviness.
@@ -656,7 +657,7 @@ def monte_carlo(n_samples: int, scenario: Scenario | None = None, *,
         check.choice("vary", v, ("phase", "offset"))
     if scenario.iri is None and scenario.profile is None:
         raise ValueError("monte_carlo needs a rough road: give the scenario an iri or a profile")
-    check.choice("static", static, ("model", "beam"))
+    check.choice("static", static, STATIC_CONVENTIONS)
     check.choice("sense", sense, DAF_SENSES)
     rng = np.random.default_rng(seed)
     realisations = (rng.integers(0, 2**31, n) if "phase" in vary
@@ -761,7 +762,7 @@ class DafSpeedMap:
     ([[20.0]], [1.05, 1.174])
     """
 
-    def __init__(self, speeds: np.ndarray, daf: np.ndarray, static: str,
+    def __init__(self, speeds: np.ndarray, daf: np.ndarray, static: StaticConvention,
                  window: None | str | tuple[float, float], bridge_frequencies: np.ndarray,
                  dominant_wavelengths: np.ndarray, batch: dict):
         self.speeds = speeds
@@ -869,8 +870,8 @@ def dominant_wavelengths(profile: Profile, count: int = 3, *,
 
 
 def daf_vs_speed(bridge: Bridge, vehicle: Vehicle, profile: Profile | None, speeds: ArrayLike, *,
-                 bridge_start: float = 0.0, static: str = "model",
-                 window: None | str | tuple[float, float] = None, sense: str = "down",
+                 bridge_start: float = 0.0, static: StaticConvention = "model",
+                 window: None | str | tuple[float, float] = None, sense: DafSense = "down",
                  wavelengths: ArrayLike | None = None, n_dominant: int = 3, dt: float | None = None
                  ) -> DafSpeedMap:
     """Dynamic amplification of one bridge over a range of speeds, batched.
@@ -923,7 +924,7 @@ def daf_vs_speed(bridge: Bridge, vehicle: Vehicle, profile: Profile | None, spee
     """
     v = check.positive_array("speeds", np.atleast_1d(speeds)).ravel()
     n_dominant = check.positive_int("n_dominant", n_dominant)
-    check.choice("static", static, ("model", "beam"))
+    check.choice("static", static, STATIC_CONVENTIONS)
     f_b = np.asarray(bridge.frequencies, dtype=float)
     if wavelengths is not None:
         lam = check.positive_array("wavelengths", np.atleast_1d(wavelengths)).ravel()
