@@ -72,7 +72,7 @@ def compile_generated(src: str, *, label: str, name: str = "kernel", fastmath: b
 
 
 @contextlib.contextmanager
-def slp_vectorized():
+def slp_vectorized(loops: bool = True):
     """Compile with LLVM's superword-level-parallelism (SLP) vectorizer on.
 
     numba leaves it off by default (``NUMBA_SLP_VECTORIZE=0``); it is what
@@ -80,14 +80,19 @@ def slp_vectorized():
     into SIMD registers. numba reads the setting when it builds a function's
     pass pipeline, so a kernel compiled (or first called) inside this block
     keeps the vectorised code, also in its on-disk cache; the setting is
-    restored on exit.
+    restored on exit. ``loops=False`` also turns the loop vectorizer off, for
+    code whose lanes are already written out: it would vectorise their loops
+    over modes or matrix entries instead, gathering each lane's values.
     """
     saved = getattr(_numba_config, "SLP_VECTORIZE", None)
+    saved_loops = _numba_config.LOOP_VECTORIZE
     if saved is None:  # a numba without the setting: compile as it would anyway
         yield
         return
     _numba_config.SLP_VECTORIZE = 1
+    _numba_config.LOOP_VECTORIZE = int(bool(loops)) and saved_loops
     try:
         yield
     finally:
         _numba_config.SLP_VECTORIZE = saved
+        _numba_config.LOOP_VECTORIZE = saved_loops
