@@ -1,9 +1,11 @@
-"""The generic numba kernel's shortcuts for wide layouts (many modes, several vehicles).
+"""The numba kernels for wide layouts (many modes, several vehicles): the generic kernel's
+shortcuts, and the lanes kernel.
 
 The kernel takes a step's first RK4 stage from the left limits it evaluated at the end
 of the step before wherever the two stages' tables are equal (away from breakpoints),
-and skips the coupling of axles off the span. Both run on the generic kernel, which
-every layout compiles to the same machine code, so these tests add no compile.
+and skips the coupling of axles off the span. Both run on the generic kernel, and on the
+lanes kernel that summaries of many modes take; each compiles once for every layout, so
+these tests add no compile a layout.
 """
 
 from __future__ import annotations
@@ -104,3 +106,36 @@ def test_off_span_axles_and_full_records_match_numpy(one_bridge):
         if record == "full":
             got["accel"] = np.einsum("bij,kbj->kbi", P.accel, got["u"])
         assert_same(expected, got, rtol=1e-12)
+
+
+@pytest.mark.parametrize("B, per_member", [(13, False), (5, True)])
+def test_lanes_kernel_matches_numpy_and_reuses_left_limits_bit_for_bit(monkeypatch, B,
+                                                                        per_member):
+    # the lanes kernel (batches of many modes): members padded to a multiple of its lanes,
+    # a profile shared or one per member, axles entering and leaving, a window
+    P = fleet_problem(B=B, n=6, n_vehicles=2, steps=300, seed=2)
+    if per_member:
+        rng = np.random.default_rng(4)
+        P.r = P.r + 1e-3 * rng.standard_normal((1, 1, B, 1))
+        P.g = P.g + 1e-4 * rng.standard_normal((1, 1, B, 1))
+    window = np.zeros(P.h.size + 1, bool)
+    window[P.h.size // 3:] = True
+    expected = _engine.run(P, record="summary", window=window, backend="numpy")
+    got = _engine_numba.run_lanes(P, window)
+    assert_same(expected, got, rtol=1e-12)
+    assert_same(_engine_numba.run_kernel(P, False, window), got, rtol=1e-12)
+    monkeypatch.setattr(_engine_numba, "_continuous",
+                        lambda P: np.zeros(P.h.size, dtype=np.bool_))
+    assert_same(_engine_numba.run_lanes(P, window), got, rtol=0.0)
+
+
+def test_wide_summaries_of_many_modes_choose_the_lanes_kernel():
+    P = fleet_problem(B=20, n=8, n_vehicles=2, steps=50)
+    best = _engine_numba._candidates(P, False, None)
+    assert [c.spec["kernel"] for c in best] == ["lanes", "generic"]
+    assert_same(best[0].run(), _engine_numba.run_kernel(P, False, None), rtol=1e-12)
+    # full records, few modes an axle, or a batch of less than two groups: generic
+    for other, full in ((P, True), (fleet_problem(B=20, n=8, n_vehicles=3, steps=50), False),
+                        (fleet_problem(B=9, n=8, n_vehicles=2, steps=50), False)):
+        assert [c.spec["kernel"] for c in _engine_numba._candidates(other, full, None)] == \
+            ["generic"]

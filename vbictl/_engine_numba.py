@@ -21,7 +21,10 @@ position, the same stage tables), written as loops so that
   RK4 sums are formed in the pass that forms each derivative;
 * the left limits a summary records at the end of a step are the next step's
   first stage wherever the two stages' tables are equal (no breakpoint at the
-  node): the kernel then takes that stage's coupling from them.
+  node): the kernel then takes that stage's coupling from them;
+* summaries of many modes (a few axles) run a second generic kernel,
+  :func:`_kernel_lanes`, that advances eight members at a time through the whole
+  crossing, looping over the modes inside the group, so its states stay in L1.
 
 The kernels are compiled once and cached on disk (``cache=True``): the generic
 kernel once for every layout (its argument types do not depend on the layout),
@@ -33,13 +36,14 @@ the call on what is compiled already (or the numpy engine) and has
 
 from __future__ import annotations
 
+import contextlib
 import functools
 
 import numpy as np
 from numba import njit
 
 from ._engine import summary_extremes
-from ._numba_codegen import FASTMATH, compile_generated
+from ._numba_codegen import FASTMATH, compile_generated, slp_vectorized
 
 #: Members per tile: with up to ~30 states, the tile's six work arrays
 #: (6 x 30 x 128 doubles = 180 kB) stay in L1/L2; for the common 4-state
@@ -371,6 +375,402 @@ def _kernel(h, phi, dphi, on, reuse, r, g, phi_out, Minv, CM, KM, spd, Vc, vptr,
                 y[c, b0 + bb] = yt[c, bb]
 
 
+# --------------------------------------------------------------------------- lanes of members
+# The generic kernel above streams a tile's states through every pass over its members,
+# one or four modes a pass: for 30 modes the tile's ~350 kB run from the L2 cache. The
+# kernel below advances a group of LANES_WIDE members at a time through the whole
+# crossing and loops over the modes inside the group, so the group's states and
+# parameters (~20 kB for 30 modes) stay in L1. A group's value is a tuple of LANES_WIDE
+# floats: in LLVM a register, not memory, so an output stored never has to be proven
+# apart from an input loaded (the tuple is loaded whole before it is stored), and the SLP
+# vectoriser packs each tuple operation into two AVX2 instructions, with no run-time
+# overlap check and no loop set-up. All of a group's arrays are rows of LANES_WIDE in one
+# flat workspace ``w``, named by their offsets: one base pointer (the 2-D arrays' strides
+# and shapes took a register each and spilled), and the offsets unsigned, which spares
+# every lane numba's negative-index wrap-around (which kept the loads from being packed).
+
+#: Members advanced together by :func:`_kernel_lanes` (the helpers below are written out
+#: for this many: two AVX2 registers of doubles).
+LANES_WIDE = 8
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _ld(a, o):
+    """The lanes ``a[o:o + 8]`` of the 1-D array ``a`` as a tuple."""
+    p = np.uint64(o)
+    return (a[p], a[p + np.uint64(1)], a[p + np.uint64(2)], a[p + np.uint64(3)],
+            a[p + np.uint64(4)], a[p + np.uint64(5)], a[p + np.uint64(6)], a[p + np.uint64(7)])
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _st(a, o, v):
+    """Store the lanes ``v`` to ``a[o:o + 8]``."""
+    p = np.uint64(o)
+    a[p], a[p + np.uint64(1)], a[p + np.uint64(2)], a[p + np.uint64(3)] = v[0], v[1], v[2], v[3]
+    a[p + np.uint64(4)], a[p + np.uint64(5)], a[p + np.uint64(6)], a[p + np.uint64(7)] = \
+        v[4], v[5], v[6], v[7]
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _bc(s):
+    """The scalar ``s`` in every lane."""
+    return (s, s, s, s, s, s, s, s)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _add(x, y):
+    """The lanes' sums ``x + y``."""
+    return (x[0] + y[0], x[1] + y[1], x[2] + y[2], x[3] + y[3], x[4] + y[4], x[5] + y[5],
+            x[6] + y[6], x[7] + y[7])
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _sub(x, y):
+    """The lanes' differences ``x - y``."""
+    return (x[0] - y[0], x[1] - y[1], x[2] - y[2], x[3] - y[3], x[4] - y[4], x[5] - y[5],
+            x[6] - y[6], x[7] - y[7])
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _mul(x, y):
+    """The lanes' products ``x * y``."""
+    return (x[0] * y[0], x[1] * y[1], x[2] * y[2], x[3] * y[3], x[4] * y[4], x[5] * y[5],
+            x[6] * y[6], x[7] * y[7])
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _div(x, y):
+    """The lanes' quotients ``x / y``."""
+    return (x[0] / y[0], x[1] / y[1], x[2] / y[2], x[3] / y[3], x[4] / y[4], x[5] / y[5],
+            x[6] / y[6], x[7] / y[7])
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _fma(a, x, y):
+    """``a * x + y`` lane by lane."""
+    return (a[0] * x[0] + y[0], a[1] * x[1] + y[1], a[2] * x[2] + y[2], a[3] * x[3] + y[3],
+            a[4] * x[4] + y[4], a[5] * x[5] + y[5], a[6] * x[6] + y[6], a[7] * x[7] + y[7])
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _vmax(x, y):
+    """The lanes' maxima of ``x`` and ``y``."""
+    return (max(x[0], y[0]), max(x[1], y[1]), max(x[2], y[2]), max(x[3], y[3]),
+            max(x[4], y[4]), max(x[5], y[5]), max(x[6], y[6]), max(x[7], y[7]))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _vmin(x, y):
+    """The lanes' minima of ``x`` and ``y``."""
+    return (min(x[0], y[0]), min(x[1], y[1]), min(x[2], y[2]), min(x[3], y[3]),
+            min(x[4], y[4]), min(x[5], y[5]), min(x[6], y[6]), min(x[7], y[7]))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH)
+def _vabs(x):
+    """The lanes' absolute values."""
+    return (abs(x[0]), abs(x[1]), abs(x[2]), abs(x[3]), abs(x[4]), abs(x[5]), abs(x[6]),
+            abs(x[7]))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_in(a, b0, w, o):
+    """Copy the group's lanes (columns ``b0`` on) of every row of the batch-last ``a`` to
+    the workspace rows from ``o``."""
+    for row in range(a.shape[0]):
+        _st(w, o + LANES_WIDE * row, _ld(a[row], b0))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_out(w, o, a, b0):
+    """The reverse of :func:`_lanes_in`."""
+    for row in range(a.shape[0]):
+        _st(a[row], b0, _ld(w, o + LANES_WIDE * row))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_sum(p, row, n, w, o):
+    """``sum_j p[row, j] w-row[o + j]`` over ``j`` < ``n`` (the rows the workspace's from
+    offset ``o``), in four partial sums: one sum's additions are a chain, each waiting
+    4-5 cycles for the one before (fast-math LLVM turns any tree of them written in one
+    expression into a chain), and four chains keep the FMA units busy."""
+    L = LANES_WIDE
+    a0 = a1 = a2 = a3 = _bc(0.0)
+    j = 0
+    while j + 4 <= n:
+        a0 = _fma(_bc(p[row, j]), _ld(w, o + L * j), a0)
+        a1 = _fma(_bc(p[row, j + 1]), _ld(w, o + L * (j + 1)), a1)
+        a2 = _fma(_bc(p[row, j + 2]), _ld(w, o + L * (j + 2)), a2)
+        a3 = _fma(_bc(p[row, j + 3]), _ld(w, o + L * (j + 3)), a3)
+        j += 4
+    while j < n:
+        a0 = _fma(_bc(p[row, j]), _ld(w, o + L * j), a0)
+        j += 1
+    return _add(_add(a0, a1), _add(a2, a3))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_sums(phi, dphi, s, k, i, n, w, oq, oqd):
+    """``(sum_j p_j q_j, sum_j d_j q_j, sum_j p_j qd_j)`` of the rows ``q_j``, ``qd_j``
+    from ``oq``, ``oqd``, with ``p_j = phi[k, s, i, j]``, ``d_j = dphi[k, s, i, j]``.
+
+    :func:`_lanes_sum`'s chains: two for each of the first two sums, one for the third;
+    with two for every sum the accumulators and the loads did not fit the 16 AVX2
+    registers, and the spills cost more than the shorter chain gained.
+    """
+    L = LANES_WIDE
+    pq0 = pq1 = dq0 = dq1 = pv = _bc(0.0)
+    j = 0
+    while j + 2 <= n:
+        q0, q1 = _ld(w, oq + L * j), _ld(w, oq + L * (j + 1))
+        p0, p1 = _bc(phi[k, s, i, j]), _bc(phi[k, s, i, j + 1])
+        pq0, pq1 = _fma(p0, q0, pq0), _fma(p1, q1, pq1)
+        dq0, dq1 = _fma(_bc(dphi[k, s, i, j]), q0, dq0), _fma(_bc(dphi[k, s, i, j + 1]), q1, dq1)
+        pv = _fma(p1, _ld(w, oqd + L * (j + 1)), _fma(p0, _ld(w, oqd + L * j), pv))
+        j += 2
+    if j < n:
+        q0, p0 = _ld(w, oq + L * j), _bc(phi[k, s, i, j])
+        pq0, dq0 = _fma(p0, q0, pq0), _fma(_bc(dphi[k, s, i, j]), q0, dq0)
+        pv = _fma(p0, _ld(w, oqd + L * j), pv)
+    return _add(pq0, pq1), _add(dq0, dq1), pv
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_couple(w, oY, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, ou):
+    """:func:`_couple` for the group of members from ``b0``: the inputs ``u`` (workspace
+    rows from ``ou``) from the stage's states (rows from ``oY``); ``sp``: the speeds;
+    ``rf``, ``gf``: the profile tables ``(S, 3, na, B or 1)`` flat."""
+    L = LANES_WIDE
+    for c in range(nv):
+        _st(w, ou + L * c, _ld(w, oY + L * (2 * n + c)))
+    Bp = rf.size // (3 * on.shape[0] * na)  # 1 for a shared profile
+    for i in range(na):
+        o = ((3 * k + s) * na + i) * Bp
+        if Bp == 1:
+            zc, gi = _bc(rf[o]), _bc(gf[o])
+        else:
+            zc, gi = _ld(rf, o + b0), _ld(gf, o + b0)
+        zd = _mul(sp, gi)
+        if on[k, s, i]:  # mirrors contact_kinematics in _crossing.py, as _couple
+            pq, dq, pv = _lanes_sums(phi, dphi, s, k, i, n, w, oY, oY + L * n)
+            zc = _add(zc, pq)
+            zd = _add(_fma(sp, dq, zd), pv)
+        _st(w, ou + L * (nv + i), zc)
+        _st(w, ou + L * (nv + na + i), zd)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_row(w, e, end, col, oM, ou):
+    """``sum_e M[e] u[col[e]]`` over the non-zeros ``e`` to ``end`` of one compressed row
+    (the group's values ``M`` and inputs ``u``: workspace rows from ``oM``, ``ou``)."""
+    L = LANES_WIDE
+    acc = _bc(0.0)
+    for q in range(e, end, 2):  # the rows come padded to multiples of 2 (_compressed)
+        acc = _fma(_ld(w, oM + L * q), _ld(w, ou + L * col[q]),
+                   _fma(_ld(w, oM + L * (q + 1)), _ld(w, ou + L * col[q + 1]), acc))
+    return acc
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_rows(w, lo, hi, ptr, col, oM, ou, oout):
+    """:func:`_sparse_rows` for the group: its rows ``lo`` to ``hi`` into the workspace
+    rows from ``oout``."""
+    for row in range(lo, hi):
+        _st(w, oout + LANES_WIDE * row, _lanes_row(w, ptr[row], ptr[row + 1], col, oM, ou))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_rk(w, d, row, oyt, okacc, oyo, c, mode):
+    """:func:`_rk` for the group's state ``row`` given its derivative ``d`` (lanes); ``c``:
+    ``dt / 2``, ``dt`` or (``mode`` 3) ``dt / 6``."""
+    L = LANES_WIDE
+    y0 = _ld(w, oyt + L * row)
+    ka = okacc + L * row
+    if mode == 0:
+        _st(w, ka, d)
+        _st(w, oyo + L * row, _fma(c, d, y0))
+    elif mode == 3:
+        _st(w, oyo + L * row, _fma(c, _add(_ld(w, ka), d), y0))
+    else:
+        _st(w, ka, _fma(_bc(2.0), d, _ld(w, ka)))
+        _st(w, oyo + L * row, _fma(c, d, y0))
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_advance(w, oY, s, k, n, nv, na, phi, on, oP, oW, ovf, ofw, onl, oyt, okacc, c,
+                   mode, oyo):
+    """:func:`_advance` for the group: the modal accelerations and the RK4 sums, one mode
+    at a time over all of the group's lanes (``oP``: the modal parameters, rows ``Minv``,
+    ``C/M``, ``K/M`` of each mode in turn)."""
+    L = LANES_WIDE
+    m = 0
+    for i in range(na):
+        if on[k, s, i]:
+            onl[m] = i
+            _st(w, ofw + L * m, _sub(_ld(w, ovf + L * (nv + i)), _ld(w, oW + L * i)))
+            m += 1
+    # the last two axles' f - W stay in registers across the modes (and their indices
+    # in scalars); any others are summed first, from the workspace
+    zero = _bc(0.0)
+    ia, ib = onl[max(m - 2, 0)], onl[max(m - 1, 0)]
+    fa = _ld(w, ofw + L * (m - 2)) if m >= 2 else zero
+    fb = _ld(w, ofw + L * (m - 1)) if m >= 1 else zero
+    for j in range(n):
+        force = zero
+        for t in range(m - 2):
+            force = _fma(_bc(phi[k, s, onl[t], j]), _ld(w, ofw + L * t), force)
+        pa = phi[k, s, ia, j] if m >= 2 else 0.0
+        pb = phi[k, s, ib, j] if m >= 1 else 0.0
+        force = _fma(_bc(pa), fa, _fma(_bc(pb), fb, force))
+        q, qd = _ld(w, oY + L * j), _ld(w, oY + L * (n + j))
+        pj = oP + 3 * L * j
+        qdd = _sub(_mul(force, _ld(w, pj)),
+                   _fma(_ld(w, pj + L), qd, _mul(_ld(w, pj + 2 * L), q)))
+        _lanes_rk(w, qd, j, oyt, okacc, oyo, c, mode)
+        _lanes_rk(w, qdd, n + j, oyt, okacc, oyo, c, mode)
+    for r_ in range(nv):
+        _lanes_rk(w, _ld(w, ovf + L * r_), 2 * n + r_, oyt, okacc, oyo, c, mode)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
+def _lanes_note(w, k, oyt, ou, of, n, nv, na, phi_out, oA, aptr, acol, oW, window, orec,
+                left):
+    """:func:`_note` of a summary for the group: the running extremes in the workspace
+    rows from ``orec`` (the kernel's records in its argument order); ``left``: the contact
+    forces and accelerations of the left limits."""
+    L = LANES_WIDE
+    no = phi_out.shape[0]
+    n_acc = aptr.size - 1
+    oc = orec + L * (4 * no)  # c_max, c_min, a_max, then cl_max, cl_min, al_max
+    if left:
+        oc += L * (2 * na + n_acc)
+    else:
+        for o in range(no):
+            v = _lanes_sum(phi_out, o, n, w, oyt)
+            for t in range(4 if window[k] else 2):  # w_max, w_min, w_wmax, w_wmin
+                ot = orec + L * (t * no + o)
+                old = _ld(w, ot)
+                _st(w, ot, _vmax(old, v) if t % 2 == 0 else _vmin(old, v))
+    for i in range(na):
+        contact = _sub(_ld(w, oW + L * i), _ld(w, of + L * (nv + i)))
+        ot = oc + L * i
+        _st(w, ot, _vmax(_ld(w, ot), contact))
+        ot += L * na
+        _st(w, ot, _vmin(_ld(w, ot), contact))
+    for a in range(n_acc):
+        acc = _vabs(_lanes_row(w, aptr[a], aptr[a + 1], acol, oA, ou))
+        ot = oc + L * (2 * na + a)
+        _st(w, ot, _vmax(_ld(w, ot), acc))
+
+
+@njit(cache=True, nogil=True)
+def _lanes_layout(n, nx, na, nnz_v, nnz_a, n_rec):
+    """The rows of :func:`_kernel_lanes`'s workspace: the offsets of the states (now, the
+    two stage states, the RK4 sum), the inputs and vehicle rows (this stage's, the left
+    limits'), ``f - W`` of the axles on the span, the modal parameters, the vehicle and
+    acceleration non-zeros, the static loads, the speeds, the records; and their total."""
+    nv = nx - 2 * n
+    nu, nr = nv + 2 * na, nv + na
+    oyt, oya, oyb, okacc = 0, nx, 2 * nx, 3 * nx
+    ou, oul = 4 * nx, 4 * nx + nu + 1  # and a row of zeros each (_compressed's padding)
+    ovf, ovfl = ou + 2 * (nu + 1), ou + 2 * (nu + 1) + nr
+    ofw = ovf + 2 * nr
+    oP = ofw + max(na, 1)
+    oV = oP + 3 * n
+    oA = oV + nnz_v
+    oW = oA + nnz_a
+    osp = oW + na
+    orec = osp + 1
+    return (oyt, oya, oyb, okacc, ou, oul, ovf, ovfl, ofw, oP, oV, oA, oW, osp, orec,
+            orec + n_rec)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, _nrt=False)
+def _kernel_lanes(h, phi, dphi, on, reuse, rf, gf, phi_out, P3, spd, Vc, vptr, vcol, Ac,
+                  aptr, acol, W, y, window, w, onl, w_max, w_min, w_wmax, w_wmin, c_max,
+                  c_min, a_max, cl_max, cl_min, al_max):
+    """A summary run of :func:`_kernel`'s arithmetic, :data:`LANES_WIDE` members at a time
+    (see the section comment); the batch (every per-member array's last axis) is a
+    multiple of them. ``P3``: the modal parameters ``1/M, C/M, K/M`` of each mode in
+    turn, ``(3 n, B)``; ``phi``, ``dphi``, ``on``: as :func:`_kernel`'s, but step first,
+    ``(S, 3, na, n)`` (a step's tables are one stretch of memory: read at every step of
+    every group, they streamed from memory in six strided streams, and the loads of the
+    shape values stalled); ``rf``, ``gf``: the profile tables ``(S, 3, na, B or 1)`` flat;
+    ``w``: the workspace (:func:`_lanes_layout`), ``onl``: scratch of ``na`` indices.
+
+    Compiled without numba's reference counting (``_nrt=False``; the arrays are all the
+    caller's, and none is kept): every call of a helper with a loop counted its array
+    arguments up and down, two atomic operations each, ~30 % of the time.
+    """
+    S = h.size
+    n = P3.shape[0] // 3
+    na = W.shape[0]
+    nx = y.shape[0]
+    nv = nx - 2 * n
+    nu = nv + 2 * na
+    nr = nv + na
+    L = LANES_WIDE
+    rec = (w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, cl_max, cl_min, al_max)
+    n_rec = 0
+    for a in rec:
+        n_rec += a.shape[0]
+    (oyt, oya, oyb, okacc, ou, oul, ovf, ovfl, ofw, oP, oV, oA, oW, osp, orec,
+     _) = _lanes_layout(n, nx, na, Vc.shape[0], Ac.shape[0], n_rec)
+    _st(w, L * (ou + nu), _bc(0.0))
+    _st(w, L * (oul + nu), _bc(0.0))
+    for b0 in range(0, y.shape[1], L):
+        _lanes_in(y, b0, w, L * oyt)
+        _lanes_in(P3, b0, w, L * oP)
+        _lanes_in(Vc, b0, w, L * oV)
+        _lanes_in(Ac, b0, w, L * oA)
+        _lanes_in(W, b0, w, L * oW)
+        _st(w, L * osp, _ld(spd, b0))
+        o = orec
+        for a in rec:
+            _lanes_in(a, b0, w, L * o)
+            o += a.shape[0]
+        sp = _ld(w, L * osp)
+        yt, ya, yb = L * oyt, L * oya, L * oyb
+        u, ul, vf, vfl = L * ou, L * oul, L * ovf, L * ovfl
+        for k in range(S):
+            dt = _div(_bc(h[k]), sp)
+            half = _mul(_bc(0.5), dt)
+            if k > 0 and reuse[k]:  # as in _kernel: the left limits are stage 0's
+                u, ul = ul, u
+                vf, vfl = vfl, vf
+                _lanes_rows(w, 0, nv, vptr, vcol, L * oV, u, vf)
+            else:
+                _lanes_couple(w, yt, 0, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, u)
+                _lanes_rows(w, 0, nr, vptr, vcol, L * oV, u, vf)
+            _lanes_note(w, k, yt, u, vf, n, nv, na, phi_out, L * oA, aptr, acol, L * oW,
+                        window, L * orec, False)
+            _lanes_advance(w, yt, 0, k, n, nv, na, phi, on, L * oP, L * oW, vf, L * ofw, onl,
+                           yt, L * okacc, half, 0, ya)
+            src, dst = ya, yb
+            for mode in range(1, 4):
+                s = 1 if mode < 3 else 2
+                c = half if mode == 1 else (dt if mode == 2 else _mul(_bc(1.0 / 6.0), dt))
+                _lanes_couple(w, src, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, ul)
+                _lanes_rows(w, 0, nr, vptr, vcol, L * oV, ul, vfl)
+                _lanes_advance(w, src, s, k, n, nv, na, phi, on, L * oP, L * oW, vfl,
+                               L * ofw, onl, yt, L * okacc, c, mode, dst)
+                src, dst = dst, src
+            yt, yb = yb, yt
+            _lanes_couple(w, yt, 2, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, ul)
+            _lanes_rows(w, nv, nr, vptr, vcol, L * oV, ul, vfl)
+            _lanes_note(w, k, yt, ul, vfl, n, nv, na, phi_out, L * oA, aptr, acol, L * oW,
+                        window, L * orec, True)
+        u, ul = ul, u
+        vf, vfl = vfl, vf
+        _lanes_note(w, S, yt, u, vf, n, nv, na, phi_out, L * oA, aptr, acol, L * oW, window,
+                    L * orec, False)
+        _lanes_out(w, yt, y, b0)
+        o = orec
+        for a in rec:
+            _lanes_out(w, L * o, a, b0)
+            o += a.shape[0]
+
+
 def _nonzero_columns(a) -> tuple[np.ndarray, np.ndarray]:
     """``(ptr, col)``: the columns of the ``(B, rows, cols)`` member matrices ``a`` that are
     non-zero for some member, row ``i``'s in ``col[ptr[i]:ptr[i + 1]]``."""
@@ -379,12 +779,23 @@ def _nonzero_columns(a) -> tuple[np.ndarray, np.ndarray]:
     return ptr, np.nonzero(used)[1].astype(np.int64)
 
 
-def _compressed(a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _compressed(a, pad: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(values, ptr, col)``: the ``(B, rows, cols)`` member matrices ``a`` as compressed
     rows of the entries non-zero for some member (:func:`_nonzero_columns`), the values
-    batch-last, ``(non-zeros, B)``."""
+    batch-last, ``(non-zeros, B)``. With ``pad`` > 1 every row has a multiple of ``pad``
+    entries, at least ``pad``, for a kernel that takes them ``pad`` at a time with no
+    loop for the rest: the added ones are zeros in a column ``cols`` (one past the last,
+    where :func:`_kernel_lanes` keeps a zero input)."""
     a = np.asarray(a, dtype=float)
     ptr, col = _nonzero_columns(a)
+    if pad > 1:
+        a = np.concatenate([a, np.zeros(a.shape[:2] + (1,))], axis=2)
+        counts = np.diff(ptr)
+        padded = np.maximum(-(-counts // pad), 1) * pad
+        col = np.concatenate([np.concatenate([col[ptr[i]:ptr[i + 1]],
+                                              np.full(padded[i] - counts[i], a.shape[2] - 1)])
+                              for i in range(counts.size)]).astype(np.int64)
+        ptr = np.concatenate([[0], np.cumsum(padded)]).astype(np.int64)
     rows = np.repeat(np.arange(ptr.size - 1), np.diff(ptr))
     return np.ascontiguousarray(a[:, rows, col].T), ptr, col
 
@@ -404,42 +815,70 @@ def _continuous(P) -> np.ndarray:
     return np.concatenate([[False], same])
 
 
-def _generic_call(P, full: bool, window):
+def _generic_call(P, full: bool, window, lanes: int = 1):
     """``(args, finish)``: :func:`_kernel`'s arguments for a problem, and the function that
-    turns the filled arrays into the numpy engine's outputs."""
+    turns the filled arrays into the numpy engine's outputs; with ``lanes`` > 1 (a
+    summary), :func:`_kernel_lanes`'s, the batch padded to a multiple of them by repeating
+    its last member (the padding is dropped from the results)."""
     S = P.h.size
     B = P.M.shape[0]
     na = P.W.shape[1]
     nu = P.vehicle.shape[2]
+    Bpad = -(-B // lanes) * lanes
+    take = np.minimum(np.arange(Bpad), B - 1)
+
+    def padded(a, axis=0):
+        a = np.asarray(a, dtype=float)
+        # no copy of the (large) per-member tables when nothing is padded
+        return a if Bpad == B or a.shape[axis] == 1 else np.take(a, take, axis=axis)
 
     def batch_last(a):
-        return np.ascontiguousarray(np.moveaxis(np.asarray(a, dtype=float), 0, -1))
+        return np.ascontiguousarray(np.moveaxis(padded(a), 0, -1))
 
     # the state the kernel overwrites with the final state: always a copy (for one member
     # the batch-last view of y0 is already contiguous, and the caller's y0 was overwritten)
-    y = np.array(np.moveaxis(P.y0, 0, -1), dtype=float, order="C")
+    y = np.array(np.moveaxis(padded(P.y0), 0, -1), dtype=float, order="C")
     if full:
         ys, us, fs = np.empty((S + 1, y.shape[0], B)), np.empty((S + 1, nu, B)), \
             np.empty((S + 1, na, B))
     else:
         ys = us = fs = np.empty((1, 1, 1))
-    extremes = summary_extremes(P, B, rows_first=True)
+    extremes = summary_extremes(P, Bpad, rows_first=True)
     window = np.ones(S + 1, dtype=np.bool_) if window is None else np.asarray(window, bool)
-    M = np.asarray(P.M, float)
-    args = (np.ascontiguousarray(P.h, dtype=float), np.ascontiguousarray(P.phi, dtype=float),
-            np.ascontiguousarray(P.dphi, dtype=float), _on_span(P), _continuous(P),
-            np.ascontiguousarray(np.swapaxes(P.r, 2, 3), dtype=float),
-            np.ascontiguousarray(np.swapaxes(P.g, 2, 3), dtype=float),
-            np.ascontiguousarray(P.phi_out, dtype=float), batch_last(1.0 / M),
-            batch_last(P.C / M), batch_last(P.K / M), np.ascontiguousarray(P.speed, dtype=float),
-            *_compressed(P.vehicle), *_compressed(P.accel), batch_last(P.W), y, window, full,
-            ys, us, fs, *extremes.values())
+    M = padded(P.M)
+    modal = (1.0 / M, padded(P.C) / M, padded(P.K) / M)
+    # the profile tables with the members last
+    r, g = (np.swapaxes(padded(a, 2), 2, 3) for a in (P.r, P.g))
+    tables = (P.phi, P.dphi, _on_span(P))
+    if lanes == 1:
+        vehicle, accel = _compressed(padded(P.vehicle)), _compressed(padded(P.accel))
+        modal, records = tuple(batch_last(a) for a in modal), (window, full, ys, us, fs)
+    else:
+        # two entries a pass, the columns unsigned (numba then leaves out the wrap-around
+        # of negative indices); the modal parameters one (3 n, B) array, the three of each
+        # mode in turn; the tables step first, the profile's flat
+        vehicle, accel = ((v, p, c.astype(np.uint64))
+                          for v, p, c in (_compressed(padded(a), 2) for a in (P.vehicle, P.accel)))
+        modal = (batch_last(np.stack(modal, axis=2).reshape(Bpad, -1)),)
+        tables = tuple(np.swapaxes(a, 0, 1) for a in tables)
+        r, g = (np.ascontiguousarray(np.swapaxes(a, 0, 1), dtype=float).reshape(-1)
+                for a in (r, g))
+        rows = _lanes_layout(M.shape[1], y.shape[0], na, vehicle[0].shape[0],
+                             accel[0].shape[0], sum(a.shape[0] for a in extremes.values()))
+        records = (window, np.empty(lanes * rows[-1]), np.zeros(max(na, 1), dtype=np.uint64))
+    phi, dphi, on = (np.ascontiguousarray(a, dtype=a.dtype if a.dtype == bool else float)
+                     for a in tables)
+    args = (np.ascontiguousarray(P.h, dtype=float), phi, dphi, on, _continuous(P),
+            np.ascontiguousarray(r, dtype=float), np.ascontiguousarray(g, dtype=float),
+            np.ascontiguousarray(P.phi_out, dtype=float), *modal,
+            np.ascontiguousarray(padded(P.speed), dtype=float), *vehicle, *accel,
+            batch_last(P.W), y, *records, *extremes.values())
 
     def finish():
         if full:
             return {"y": np.moveaxis(ys, 2, 1), "u": np.moveaxis(us, 2, 1),
                     "f": np.moveaxis(fs, 2, 1)}
-        return {**{k: v.T for k, v in extremes.items()}, "final_state": y.T}
+        return {**{k: v[:, :B].T for k, v in extremes.items()}, "final_state": y[:, :B].T}
 
     return args, finish
 
@@ -448,6 +887,15 @@ def run_kernel(P, full: bool, window) -> dict:
     """Run :func:`_kernel` on an :class:`~vbictl._engine.EngineProblem`; numpy-engine outputs."""
     args, finish = _generic_call(P, full, window)
     _kernel(*args)
+    return finish()
+
+
+def run_lanes(P, window) -> dict:
+    """A summary run of :func:`_kernel_lanes` (compiled with LLVM's SLP vectoriser, which
+    packs its lanes into SIMD registers); numpy-engine outputs."""
+    args, finish = _generic_call(P, False, window, LANES_WIDE)
+    with slp_vectorized(loops=False):
+        _kernel_lanes(*args)
     return finish()
 
 
@@ -649,6 +1097,26 @@ def written_out(n, nv, na) -> bool:
     return _lanes(n, nv, na) > 1 or n < GENERIC_MIN_MODES
 
 
+#: Fewest modes per axle for which a summary of a layout the generic kernel takes runs the
+#: lanes kernel instead.
+LANES_MIN_MODES_PER_AXLE = 4
+
+
+def lanes_fit(n, na, B) -> bool:
+    """Whether a summary run of ``B`` members of a layout that is not written out
+    (:func:`written_out`) takes :func:`_kernel_lanes` rather than the generic kernel.
+
+    Where the modes outnumber the axles :data:`LANES_MIN_MODES_PER_AXLE` times or more
+    (per member-step, 256 members, 2,000 steps: 30 modes x 1 vehicle 139-150 ns against
+    206-210, 10 x 1 72-75 against 95-97, 10 x 2 98-104 against 123-125, 20 x 4 224-236
+    against 266-284); with more axles a mode the lanes' short passes over a few modes,
+    a vehicle's matrix rows, lose what the L1 cache gains (10 x 4 181-194 against 179-185,
+    10 x 8 328-378 against 283-319). At least two groups of lanes: the padding of the
+    last group is work for nothing.
+    """
+    return n >= LANES_MIN_MODES_PER_AXLE * na and B >= 2 * LANES_WIDE
+
+
 def _special_kernel(*key):
     """The compiled kernel for ``(n, nv, na, n_out, n_acc, per_member_profile, lanes,
     vpat, apat)`` (see :func:`_gen_source`).
@@ -743,11 +1211,15 @@ def run_special(P, window, lanes=None) -> dict:
 COST_NUMPY = (4e-7, 8e-9, 2e-4)
 COST_GENERIC = (2e-8, 1e-9, 1.2e-6)
 COST_SPECIAL = (8e-9, 1.2e-9, 0.0)
+#: The lanes kernel's (30 modes x 1 vehicle 0.14-0.18 us on the EPYC).
+COST_LANES = (2e-8, 0.55e-9, 0.0)
 #: Estimated CPU seconds to compile the generic kernel (18-20 s: its four-term passes are
 #: more loops than the 11 s kernel before them), and a generated one from the length of
 #: its source, ``a + (chars / 1e4) ** b`` (8 s for one mode and a sprung mass, 40 kB of
 #: source; 23 s for five modes, 85 kB).
 COMPILE_GENERIC = 20.0
+#: Estimated CPU seconds to compile the lanes kernel.
+COMPILE_LANES = 12.0
 COMPILE_SPECIAL = (2.0, 1.4)
 
 #: CPU seconds lost so far on a fallback, per kernel not yet compiled (ski rental).
@@ -763,15 +1235,20 @@ def _cost(coef, P, full=False) -> float:
     if full and coef is COST_NUMPY:
         per_step /= 2  # no left limits to evaluate
     tiles = -(-B // TILE) if coef is COST_GENERIC else 1
+    if coef is COST_LANES:  # the padding members cost as much as the others
+        B = -(-B // LANES_WIDE) * LANES_WIDE
     return S * (B * (a + b * nx * nu) + per_step * tiles)
 
 
 class _Candidate:
-    """One way to run a call: a compiled kernel, its arguments and its estimated costs."""
+    """One way to run a call: a compiled kernel, its arguments and its estimated costs;
+    ``compiling``: the context its first call compiles in (its LLVM passes)."""
 
-    def __init__(self, spec, dispatcher, call, cost, compile_cost):
+    def __init__(self, spec, dispatcher, call, cost, compile_cost,
+                 compiling=contextlib.nullcontext):
         self.spec, self.dispatcher, self._call = spec, dispatcher, call
         self.cost, self.compile_cost = cost, compile_cost
+        self._compiling = compiling
         self._prepared = None
 
     def prepared(self):
@@ -786,7 +1263,8 @@ class _Candidate:
 
     def run(self) -> dict:
         args, finish = self.prepared()
-        self.dispatcher(*args)
+        with self._compiling():
+            self.dispatcher(*args)
         return finish()
 
 
@@ -800,13 +1278,19 @@ def _special_compile_cost(key) -> float:
 
 def _candidates(P, full, window) -> list:
     """The compiled ways to run a call, best first."""
-    n, na = P.M.shape[1], P.W.shape[1]
+    B, n = P.M.shape
+    na = P.W.shape[1]
     out = []
     if not full and written_out(n, P.y0.shape[1] - 2 * n, na):
         key = _layout(P)
         out.append(_Candidate({"module": __name__, "kernel": "special", "key": key},
                               _special_kernel(*key), lambda: _special_call(P, window, key),
                               _cost(COST_SPECIAL, P), _special_compile_cost(key)))
+    elif not full and lanes_fit(n, na, B):
+        out.append(_Candidate({"module": __name__, "kernel": "lanes"}, _kernel_lanes,
+                              lambda: _generic_call(P, False, window, LANES_WIDE),
+                              _cost(COST_LANES, P), COMPILE_LANES,
+                              lambda: slp_vectorized(loops=False)))
     out.append(_Candidate({"module": __name__, "kernel": "generic"}, _kernel,
                           lambda: _generic_call(P, full, window), _cost(COST_GENERIC, P, full),
                           COMPILE_GENERIC))
@@ -863,6 +1347,9 @@ def compile_spec(spec: dict) -> None:
     if spec["kernel"] == "generic":
         run_kernel(_dummy_problem(), False, None)
         return
+    if spec["kernel"] == "lanes":
+        run_lanes(_dummy_problem(), None)
+        return
     key = tuple(spec["key"])
     key = key[:7] + tuple(tuple(tuple(bool(v) for v in row) for row in pat) for pat in key[7:])
     run_special(_dummy_problem(key), None, lanes=key[6])
@@ -870,9 +1357,10 @@ def compile_spec(spec: dict) -> None:
 
 def common_specs() -> list[tuple[str, dict]]:
     """``(label, spec)`` of the kernels :func:`vbictl._jit.warmup` compiles: the generic
-    kernel (every :func:`~vbictl.crossing_response`) and the generated kernels of the
+    kernel (every :func:`~vbictl.crossing_response`), the generated kernels of the
     studies' layouts -- one, two and three modes under a :class:`~vbictl.SprungMass`, a
-    shared road and one per member."""
+    shared road and one per member -- and the lanes kernel (batches of many modes,
+    :func:`lanes_fit`)."""
     from .vehicles import MovingForce, SprungMass
 
     specs = [("crossing_response (any layout)", {"module": __name__, "kernel": "generic"})]
@@ -891,4 +1379,6 @@ def common_specs() -> list[tuple[str, dict]]:
                 label = (f"batch: {n} mode{'s' * (n > 1)}, {type(vehicle).__name__}, "
                          f"{'a profile per member' if per_member else 'shared profile'}")
                 specs.append((label, {"module": __name__, "kernel": "special", "key": key}))
+    # the batches of many modes (lanes_fit), any layout
+    specs.append(("batch: many modes (any layout)", {"module": __name__, "kernel": "lanes"}))
     return specs
