@@ -134,6 +134,10 @@ def test_wide_summaries_of_many_modes_choose_the_lanes_kernel():
     best = _engine_numba._candidates(P, False, None)
     assert [c.spec["kernel"] for c in best] == ["lanes", "generic"]
     assert_same(best[0].run(), _engine_numba.run_kernel(P, False, None), rtol=1e-12)
+    # backend="numba" decides by the layout alone (a sweep's chunks run one kernel)
+    small = fleet_problem(B=3, n=8, n_vehicles=2, steps=50)
+    assert_same(_engine.run(small, record="summary", backend="numba"),
+                _engine_numba.run_lanes(small, None), rtol=0.0)
     # full records, few modes an axle, or a batch of less than two groups: generic
     for other, full in ((P, True), (fleet_problem(B=20, n=8, n_vehicles=3, steps=50), False),
                         (fleet_problem(B=9, n=8, n_vehicles=2, steps=50), False)):

@@ -112,6 +112,8 @@ def run(P: EngineProblem, *, record: str = "full", window=None, backend: str = "
             out = _engine_numba.run_auto(P, full, window)
         elif not full and _engine_numba.written_out(n, P.y0.shape[1] - 2 * n, na):
             out = _engine_numba.run_special(P, window)
+        elif not full and _engine_numba.lanes_fit(n, na):
+            out = _engine_numba.run_lanes(P, window)
         else:
             out = _engine_numba.run_kernel(P, full, window)
         if out is not None:

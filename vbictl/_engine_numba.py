@@ -1102,19 +1102,21 @@ def written_out(n, nv, na) -> bool:
 LANES_MIN_MODES_PER_AXLE = 4
 
 
-def lanes_fit(n, na, B) -> bool:
-    """Whether a summary run of ``B`` members of a layout that is not written out
-    (:func:`written_out`) takes :func:`_kernel_lanes` rather than the generic kernel.
+def lanes_fit(n, na, B=None) -> bool:
+    """Whether a summary run of a layout that is not written out (:func:`written_out`)
+    takes :func:`_kernel_lanes` rather than the generic kernel.
 
     Where the modes outnumber the axles :data:`LANES_MIN_MODES_PER_AXLE` times or more
     (per member-step, 256 members, 2,000 steps: 30 modes x 1 vehicle 139-150 ns against
     206-210, 10 x 1 72-75 against 95-97, 10 x 2 98-104 against 123-125, 20 x 4 224-236
     against 266-284); with more axles a mode the lanes' short passes over a few modes,
     a vehicle's matrix rows, lose what the L1 cache gains (10 x 4 181-194 against 179-185,
-    10 x 8 328-378 against 283-319). At least two groups of lanes: the padding of the
-    last group is work for nothing.
+    10 x 8 328-378 against 283-319). Given the batch ``B`` (``backend="auto"``), also at
+    least two groups of lanes: the padding of the last group is work for nothing.
+    Without it (``backend="numba"``) the layout alone decides, so that the chunks of a
+    sweep, which must repeat exactly, all run one kernel whatever their size.
     """
-    return n >= LANES_MIN_MODES_PER_AXLE * na and B >= 2 * LANES_WIDE
+    return n >= LANES_MIN_MODES_PER_AXLE * na and (B is None or B >= 2 * LANES_WIDE)
 
 
 def _special_kernel(*key):
