@@ -578,50 +578,113 @@ def test_a_vehicle_on_one_path_loads_the_nearest_girder_most():
     assert np.allclose(peaks / peaks[0], beam / beam[0], rtol=0, atol=1e-2)
 
 
-def _k_mid(grid, n_spans, girders):
-    """The deck's K_mid (N/m) for the notes' three paths: twin loads 6 ft apart at the
-    first span's midspan, deflection of ``girders`` (1-based)."""
+@pytest.mark.parametrize("bridge, path, most", [(40, 1, (2, 3, 1)), (40, 2, (3, 4, 2)),
+                                                (140, 1, (1, 2, 3))])
+def test_a_vehicle_on_a_path_of_the_40_and_140ft_grillages_loads_its_girders(
+        bridge, path, most):
+    # As for the 100 ft deck above: a quasi-static crossing (3 m/s) of vehicle 4 on each
+    # path of the coarse grillages (8 elements a span); every girder's peak stands to the
+    # largest as the modes' static influence along the path (measured <= 2.3e-3, at the
+    # far edge girder, which the load lifts statically and the dynamics dip; tolerance
+    # 3e-3), and the
+    # girders deflecting most are, in order, ``most``: on the 40 ft deck the one under or
+    # nearest the path, then its neighbours; on the 140 ft deck, whose cross-frames turn
+    # the long, wide section nearly as a whole (Courbon's rigid-section distribution
+    # gives the edge girder 2.5/7 of a load over girder 2, girder 2 2/7), the edge
+    # girder 1 more than girder 2 under the path.
+    _opensees()
+    from vbictl import examples
+
+    b = examples._notes_grillage(bridge, 1, 20, 8, 0.0)
+    n = examples._FE_BRIDGES[bridge][1]["n_girders"]
+    names = [f"girder {g} midspan" for g in range(1, n + 1)]
+    on = b.on_path(f"path {path}")
+    r = vb.crossing_response(on, examples.notes_fe_vehicle(4), speed=3.0, bridge_start=0.0,
+                             output_points=names)
+    peaks = -np.min(r.displacement, axis=0)
+    assert tuple(np.argsort(-peaks)[:3] + 1) == most
+    model = np.array([np.max(on.influence(b.stations, name)) for name in names])
+    top = most[0] - 1
+    assert np.allclose(peaks / peaks[top], model / model[top], rtol=0, atol=3e-3)
+
+
+@pytest.mark.parametrize("bridge", [40, 100, 140])
+def test_the_paths_nearest_girders_are_the_notes(bridge):
+    # fe-models.md names the girder nearest each path (the 100 ft's single-span list;
+    # its two-span list is one girder off, see examples.NOTES_100FT): the assumed girder
+    # spacing puts each path nearest that girder, the 40 ft's and 140 ft's path 1 over
+    # girder 2.
+    from vbictl import examples
+
+    facts = examples.NOTES_100FT if bridge == 100 else examples._FE_BRIDGES[bridge][0]
+    girders = np.array(examples._notes_deck(bridge, 1, 4).girder_lines)
+    nearest = [int(np.argmin(np.abs(girders - p))) + 1 for p in facts["paths"]]
+    assert tuple(nearest) == facts["nearest"][1]
+    if bridge != 100:
+        assert facts["paths"][0] == pytest.approx(girders[1], abs=1e-9)
+        assert facts["nearest"][2] == facts["nearest"][1]
+
+
+def _k_mid(grid, bridge, girders):
+    """The deck's K_mid (N/m) for the notes' paths of ``bridge``: twin loads 6 ft apart at
+    the first span's midspan, deflection of ``girders`` (1-based)."""
     from vbictl import _grillage, examples
 
-    w = examples.NOTES_100FT["wheel_spacing"]
+    facts = examples._FE_BRIDGES[bridge][0]
+    w = facts["wheel_spacing"]
     return np.array([_grillage.midspan_stiffness(grid, (p - w / 2, p + w / 2), g - 1)
-                     for p, g in zip(examples.NOTES_100FT["paths"], girders)])
+                     for p, g in zip(facts["paths"], girders)])
 
 
-def test_the_100ft_grillage_matches_the_notes_frequency_and_stiffnesses():
-    # fe-models.md: f1 = 3.99 Hz; K_mid per path, 1 span and 2 spans. The deck's three
-    # factors were fitted (examples._DECK_100FT) to f1 and the single span's K_mid on 40
-    # elements a span, residuals <= 0.34 %; on 20 elements they move by <= 0.05 %
-    # (measured): tolerance 0.5 %. The two spans were not fitted: at the geometrically
-    # nearest girders their K_mid come out +1.8 to +2.3 % (measured), tolerance 3 %.
+@pytest.mark.parametrize("bridge, two_spans", [
+    (100, {"f1": 0.08, "k_mid": (2.28, 1.98, 1.77)}), (40, {"f1": -0.28, "k_mid": (4.72, 2.31)}),
+    (140, {"f1": -0.03, "k_mid": (23.75,)})])
+def test_the_fe_grillages_match_the_notes_frequency_and_stiffnesses(bridge, two_spans):
+    # fe-models.md: f1 and K_mid per path, 1 span and 2 spans. Each deck's factors were
+    # fitted (examples._DECK_*FT) to f1 and the single span's K_mid on 40 elements a
+    # span (residuals <= 0.34 %); on 20 elements they move by <= 0.24 % (measured):
+    # tolerance 0.5 %. The two spans were not fitted: ``two_spans`` holds their misfits
+    # (%, measured on 20 elements, at the geometrically nearest girders; on 40 elements
+    # within 0.4 points of these), which the docstrings of examples.notes_grillage_*
+    # state; tolerance 0.5 points. The 140 ft's +24 %: its source's two-span K_mid is
+    # only 11 % above the single span's, where two continuous spans of this deck give
+    # 37 % (the 100 ft's source: 26 to 34 %).
     _opensees()
     from vbictl import _grillage, examples
 
-    facts = examples.NOTES_100FT
-    grid = _grillage.build(examples._deck_100ft(1, elements_per_span=20))
+    facts = examples._FE_BRIDGES[bridge][0]
+    girders = facts["nearest"][1]
+    grid = _grillage.build(examples._notes_deck(bridge, 1, elements_per_span=20))
     assert _grillage.first_frequency(grid) == pytest.approx(facts["f1"], rel=5e-3)
-    assert np.allclose(_k_mid(grid, 1, (1, 2, 3)), facts["k_mid"][1], rtol=5e-3)
-    grid = _grillage.build(examples._deck_100ft(2, elements_per_span=20))
-    # two equal continuous spans: their first mode is the single span's
-    assert _grillage.first_frequency(grid) == pytest.approx(facts["f1"], rel=5e-3)
-    assert np.allclose(_k_mid(grid, 2, (1, 2, 3)), facts["k_mid"][2], rtol=3e-2)
+    assert np.allclose(_k_mid(grid, bridge, girders), facts["k_mid"][1], rtol=5e-3)
+    grid = _grillage.build(examples._notes_deck(bridge, 2, elements_per_span=20))
+    f1 = facts.get("f1_2_spans", facts["f1"])
+    misfit = 100 * (_grillage.first_frequency(grid) / f1 - 1)
+    assert misfit == pytest.approx(two_spans["f1"], abs=0.5)
+    misfit = 100 * (_k_mid(grid, bridge, girders) / np.array(facts["k_mid"][2]) - 1)
+    assert np.allclose(misfit, two_spans["k_mid"], rtol=0, atol=0.5)
 
 
 @pytest.mark.slow
-def test_the_100ft_grillage_calibration_rederived():
-    # examples._DECK_100FT's factors from the uncalibrated deck by _grillage.calibrate
-    # (least squares from its default start); the optimum is flat to ~1e-3 in the
-    # factors (diff_step 1e-3): tolerance 1 %.
+@pytest.mark.parametrize("bridge, fit", [
+    (100, {}), (40, {}),
+    (140, {"fit": ("stiffness_factor", "mass_factor"),
+           "held": {"barrier_factor": 0.51, "transverse_factor": 2.39}})])
+def test_the_fe_grillage_calibrations_rederived(bridge, fit):
+    # examples._DECK_*FT's factors from the uncalibrated deck by _grillage.calibrate
+    # (least squares from its default start; the 140 ft's one path gives two facts, so
+    # it fits the moduli and the masses, the others held as its deck says); the optimum
+    # is flat to ~1e-3 in the factors (diff_step 1e-3): tolerance 1 %.
     _opensees()
     from vbictl import _grillage, examples
 
-    facts = examples.NOTES_100FT
+    facts, inputs = examples._FE_BRIDGES[bridge]
     w = facts["wheel_spacing"]
     targets = [((p - w / 2, p + w / 2), g - 1, k)
                for p, g, k in zip(facts["paths"], facts["nearest"][1], facts["k_mid"][1])]
     factors, residuals = _grillage.calibrate(
-        examples._deck_100ft(1, calibrated=False), facts["f1"], targets)
-    for key, value in examples._DECK_100FT["calibrated"].items():
+        examples._notes_deck(bridge, 1, calibrated=False), facts["f1"], targets, **fit)
+    for key, value in inputs["calibrated"].items():
         assert factors[key] == pytest.approx(value, rel=1e-2), key
     assert np.max(np.abs(residuals)) < 4e-3
 

@@ -9,19 +9,22 @@ Analysis*, 1999, ch. 6):
 * the deck in the horizontal plane (x along the span, y across, z up); only the
   out-of-plane degrees of freedom (``uz``, ``rx``, ``ry``) are free, the in-plane ones are
   restrained at every node, so no in-plane mode competes with the vertical ones;
-* longitudinal members on the girder lines -- each girder composite with the slab over
-  its tributary width, transformed with the modular ratio, the edge girders with the
+* longitudinal members on the girder lines -- each girder (precast concrete or steel)
+  composite with the slab over its tributary width, transformed to the girder's modulus
+  with the modular ratio, the edge girders with the
   barriers' share (:attr:`GirderDeck.barrier_factor`) -- and on further lines
   (the wheel lines the vehicle paths follow, the barrier centroids), which carry their
   strip of slab: its own plate bending ``b t^3 / 12`` and torsion ``b t^3 / 6``
   (Hambly, eq. 5.6 for slab torsion); the slab's composite flange action is the girders';
 * transverse members at every longitudinal station: slab strips (bending ``b t^3 / 12``,
-  torsion ``b t^3 / 6``), plus the diaphragms at the supports and at midspans;
+  torsion ``b t^3 / 6``), plus the diaphragms (concrete rectangles or steel sections) at
+  the supports and at equal bays within each span (default: midspan);
 * mass on the longitudinal members (consistent), from the concrete's density over each
   line's tributary width, the girders and the barriers; the transverse members are
   massless (their slab is the longitudinal members' already) except for the diaphragms;
 * bearings under the girders at every support (``uz`` restrained: simply supported
-  spans, continuous over the piers).
+  spans, continuous over the piers). The grid is orthogonal: a skewed deck is modelled
+  as a right one of the same span (its girders' span), the bearings not staggered.
 """
 
 from __future__ import annotations
@@ -41,9 +44,16 @@ class GirderDeck:
     longitudinal grid lines (wheel lines); ``edges`` the deck's two edges. The girder is
     given by its area, second moment and centroid height above its soffit; the slab sits
     on its top (no haunch). Barriers (``barrier_width`` x ``barrier_height``) stand on
-    both edges. ``transverse_factor`` multiplies the slab's transverse bending and every
-    torsional constant (the grillage's load-sharing stiffness); ``barrier_factor`` the
-    barriers' composite contribution to the edge girders (0: none).
+    both edges. ``density`` is the concrete's (slab, barriers, concrete diaphragms);
+    ``girder_density`` and ``girder_poisson`` the girders' where they differ (steel).
+    A diaphragm is a concrete rectangle ``diaphragm_width`` x ``diaphragm_depth`` or,
+    given ``diaphragm_section`` = ``(area, second moment, torsion constant)``, a section
+    of the girders' material; ``diaphragm_bays`` is how many bays the diaphragms divide
+    each span into (2: at the supports and midspan; 1: at the supports only).
+    ``transverse_factor`` multiplies the slab's transverse bending and every torsional
+    constant (the grillage's load-sharing stiffness); ``barrier_factor`` the barriers'
+    composite contribution to the edge girders (0: none); ``mass_factor`` every mass (a
+    deck whose thickness, haunches or surfacing are not known).
     """
 
     span_lengths: tuple[float, ...]
@@ -57,17 +67,21 @@ class GirderDeck:
     slab_thickness: float
     barrier_width: float
     barrier_height: float
-    diaphragm_width: float
-    diaphragm_depth: float
     E_girder: float
     E_deck: float
+    diaphragm_width: float = 0.0
+    diaphragm_depth: float = 0.0
     density: float = 2402.77  # 150 lb/ft^3, normal-weight reinforced concrete
     poisson: float = 0.2
     extra_lines: tuple[float, ...] = ()
     elements_per_span: int = 40
     transverse_factor: float = 1.0
     barrier_factor: float = 1.0
-    midspan_diaphragms: bool = True
+    diaphragm_bays: int = 2
+    mass_factor: float = 1.0
+    girder_density: float | None = None
+    girder_poisson: float | None = None
+    diaphragm_section: tuple[float, float, float] | None = None
     name: str = field(default="deck", compare=False)
 
     def scaled(self, **changes) -> GirderDeck:
@@ -117,12 +131,47 @@ class GirderDeck:
         return x
 
     @property
+    def girder_mass(self) -> float:
+        """A girder's own mass per length (kg/m)."""
+        rho = self.density if self.girder_density is None else self.girder_density
+        return rho * self.girder_area
+
+    @property
+    def girder_torsion_factor(self) -> float:
+        """The girder's shear modulus over the one every member is given,
+        ``E_girder / (2 (1 + poisson))``."""
+        nu = self.poisson if self.girder_poisson is None else self.girder_poisson
+        return (1 + self.poisson) / (1 + nu)
+
+    def diaphragm(self) -> tuple[float, float, float]:
+        """``(second moment, torsion constant, mass per length)`` a diaphragm adds to a
+        transverse member, the first two transformed to the girders' modulus."""
+        if self.diaphragm_section is not None:
+            area, inertia, torsion = self.diaphragm_section
+            rho = self.density if self.girder_density is None else self.girder_density
+            return inertia, self.girder_torsion_factor * torsion, rho * area
+        # a rectangular concrete diaphragm between the girders (Roark, Table 10.7 case 4 for
+        # its torsion constant, b d^3 (1/3 - 0.21 b/d (1 - b^4/(12 d^4))))
+        n = self.E_deck / self.E_girder
+        b, d = self.diaphragm_width, self.diaphragm_depth
+        return (n * b * d**3 / 12,
+                n * b**3 * d * (1 / 3 - 0.21 * b / d * (1 - b**4 / (12 * d**4))),
+                self.density * b * d)
+
+    def diaphragm_stations(self) -> np.ndarray:
+        """Where the diaphragms are (m along the deck): the supports and the bays' ends."""
+        ends = np.concatenate([[0.0], np.cumsum(self.span_lengths)])
+        inner = [a + (b - a) * np.arange(1, self.diaphragm_bays) / self.diaphragm_bays
+                 for a, b in zip(ends[:-1], ends[1:])]
+        return np.concatenate([ends, *inner])
+
+    @property
     def mass_per_length(self) -> float:
         """Total mass per length of the deck (kg/m), without diaphragms."""
         lo, hi = self.edges
-        area = ((hi - lo) * self.slab_thickness + len(self.girder_lines) * self.girder_area
-                + 2 * self.barrier_width * self.barrier_height)
-        return self.density * area
+        area = (hi - lo) * self.slab_thickness + 2 * self.barrier_width * self.barrier_height
+        return self.mass_factor * (self.density * area
+                                   + len(self.girder_lines) * self.girder_mass)
 
 
 @dataclass
@@ -180,26 +229,26 @@ def build(deck: GirderDeck) -> Grillage:
     ele = 0
     edge_girders = {min(girders), max(girders)}
     for i in range(y.size):
+        area = trib[i] * t
         if i in girders:
             A, Ib = deck.composite(trib[i], barrier=i in edge_girders)
-            J = deck.girder_torsion + n * trib[i] * t**3 / 6
-            area = deck.girder_area + trib[i] * t
+            J = deck.girder_torsion_factor * deck.girder_torsion + n * trib[i] * t**3 / 6
         else:
             A, Ib = n * trib[i] * t, n * trib[i] * t**3 / 12
             J = n * trib[i] * t**3 / 6
-            area = trib[i] * t
         if i in (0, y.size - 1):
             area += deck.barrier_width * deck.barrier_height
-        mass = deck.density * area
+        mass = deck.density * area + (deck.girder_mass if i in girders else 0.0)
+        mass *= deck.mass_factor
         for k in range(x.size - 1):
             ele += 1
             ops.element("elasticBeamColumn", ele, int(node[i, k]), int(node[i, k + 1]), A, E, G,
                         tau * J, Ib, Ib, 1, "-mass", mass, "-cMass")
     dx = np.diff(x)
     strip = np.concatenate([[dx[0] / 2], (dx[1:] + dx[:-1]) / 2, [dx[-1] / 2]])
-    ends = np.concatenate([[0.0], np.cumsum(deck.span_lengths)])
-    mids = (ends[1:] + ends[:-1]) / 2 if deck.midspan_diaphragms else []
-    diaphragm_at = {int(np.argmin(np.abs(x - s))) for s in (*ends, *mids)}
+    diaphragm_at = {int(np.argmin(np.abs(x - s))) for s in deck.diaphragm_stations()}
+    I_d, J_d, m_d = deck.diaphragm()
+    m_d *= deck.mass_factor
     g_lo, g_hi = min(girders), max(girders)
     for k in range(x.size):
         Ib = n * strip[k] * t**3 / 12
@@ -208,12 +257,7 @@ def build(deck: GirderDeck) -> Grillage:
         for i in range(y.size - 1):
             Ibk, Jk, mk = Ib, J, mass
             if k in diaphragm_at and g_lo <= i < g_hi:
-                # a rectangular concrete diaphragm between the girders (Roark, Table 10.7
-                # case 4 for its torsion constant, b d^3 (1/3 - 0.21 b/d (1 - b^4/(12 d^4))))
-                b, d = deck.diaphragm_width, deck.diaphragm_depth
-                Ibk = Ib + n * b * d**3 / 12
-                Jk = J + n * b**3 * d * (1 / 3 - 0.21 * b / d * (1 - b**4 / (12 * d**4)))
-                mk = deck.density * b * d
+                Ibk, Jk, mk = Ib + I_d, J + J_d, m_d
             ele += 1
             ops.element("elasticBeamColumn", ele, int(node[i, k]), int(node[i + 1, k]),
                         n * strip[k] * t, E, G, tau * Jk, tau * Ibk, tau * Ibk, 2, "-mass", mk)
@@ -264,31 +308,45 @@ def first_frequency(grid: Grillage) -> float:
     return float(np.sqrt(lam[0]) / (2 * np.pi))
 
 
-def calibrate(deck: GirderDeck, frequency: float, stiffness: list, start=(1.3, 0.3, 3.0)
-              ) -> tuple[dict, np.ndarray]:
-    """Fit three factors of ``deck`` to its first frequency and midspan stiffnesses.
+#: The calibration's factors: start, lower and upper bound.
+FACTORS = {"stiffness_factor": (1.3, 0.3, 3.0), "barrier_factor": (0.3, 1e-3, 2.0),
+           "transverse_factor": (3.0, 0.1, 100.0), "mass_factor": (1.0, 0.3, 3.0)}
 
-    ``stiffness``: ``(wheel lines, girder index, K_mid (N/m))`` triples. The factors --
-    all moduli (``stiffness_factor``), the barriers' composite share and the transverse
-    and torsional stiffness -- minimise the squared logarithmic misfits
-    (``scipy.optimize.least_squares``, bounded). Returns the factors and the residuals
+
+def calibrate(deck: GirderDeck, frequency: float, stiffness: list,
+              fit: tuple[str, ...] = ("stiffness_factor", "barrier_factor",
+                                      "transverse_factor"),
+              held: dict | None = None) -> tuple[dict, np.ndarray]:
+    """Fit factors of ``deck`` to its first frequency and midspan stiffnesses.
+
+    ``stiffness``: ``(wheel lines, girder index, K_mid (N/m))`` triples. The factors
+    (:data:`FACTORS`) -- all moduli (``stiffness_factor``), the barriers' composite share,
+    the transverse and torsional stiffness and all masses -- named in ``fit`` minimise the
+    squared logarithmic misfits (``scipy.optimize.least_squares``, bounded); the others
+    are held at ``held``'s values, or 1. Returns all the factors and the residuals
     (relative misfits, frequency first).
     """
     import scipy.optimize
 
-    def trial(p):
-        e, beta, tau = np.exp(p)
-        return deck.scaled(E_girder=deck.E_girder * e, E_deck=deck.E_deck * e,
-                           barrier_factor=beta, transverse_factor=tau)
+    held = dict(held or {})
+
+    def factors(p):
+        values = {name: float(held.get(name, 1.0)) for name in FACTORS}
+        values.update({name: float(v) for name, v in zip(fit, np.exp(p))})
+        return values
 
     def residuals(p):
-        grid = build(trial(p))
+        f = factors(p)
+        e = f["stiffness_factor"]
+        grid = build(deck.scaled(E_girder=deck.E_girder * e, E_deck=deck.E_deck * e,
+                                 barrier_factor=f["barrier_factor"],
+                                 transverse_factor=f["transverse_factor"],
+                                 mass_factor=f["mass_factor"]))
         out = [np.log(first_frequency(grid) / frequency)]
         out += [np.log(midspan_stiffness(grid, w, g) / k) for w, g, k in stiffness]
         return out
 
-    sol = scipy.optimize.least_squares(residuals, np.log(start), diff_step=1e-3,
-                                       bounds=(np.log([0.3, 1e-3, 0.1]), np.log([3, 2, 100])))
-    e, beta, tau = np.exp(sol.x)
-    return ({"stiffness_factor": float(e), "barrier_factor": float(beta),
-             "transverse_factor": float(tau)}, np.expm1(sol.fun))
+    start, lower, upper = np.log([FACTORS[name] for name in fit]).T
+    sol = scipy.optimize.least_squares(residuals, start, diff_step=1e-3,
+                                       bounds=(lower, upper))
+    return factors(sol.x), np.expm1(sol.fun)
