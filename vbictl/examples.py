@@ -421,7 +421,9 @@ def notes_grillage_40ft(n_spans: int = 1, n_modes: int = 30, elements_per_span: 
     n_spans : {1, 2}
     n_modes : int
         Modes kept (the lowest; default 30, to 110 Hz on one span; the FE runs used
-        10).
+        10). Vehicle 1's spring (1.5e8 N/m) is stiffer than the deck under it, and its
+        crossings converge slowly in the modes: the validation notebook keeps 120 (to
+        455 Hz), within 0.7 % (one span) and 1.6 % (two) of 200 in amplification.
     elements_per_span : int
         Longitudinal elements per span (default 40, 1 ft).
     damping_ratio : float
