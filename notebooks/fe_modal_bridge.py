@@ -298,7 +298,7 @@ cases[40] = study(40)
 # the 40 ft bridge's barriers, X cross-frames every 17.5 ft as equivalent beams. One path
 # gives two facts for the three factors, and this deck cannot share girder 2's load as
 # stiffly as K_mid says unless it is heavier (fitting the transverse factor instead
-# needs x 57): the barriers' share and the transverse factor are held at the other two
+# needs about x 56): the barriers' share and the transverse factor are held at the other two
 # decks' means (0.51, 2.39) and the moduli (x 0.965) and masses (x 1.345) are fitted.
 # Two spans, continuous, are not fitted: f1 2.080 Hz, K_mid +23 % (the source's
 # two-span K_mid is only 11 % above its single span's; continuity gives 37 % here).

@@ -461,10 +461,10 @@ def notes_grillage_140ft(n_spans: int = 1, n_modes: int = 30, elements_per_span:
     beams (chords 60 in apart) at the supports and every 17.5 ft; steel and concrete as
     for the 40 ft bridge. One path gives two facts for the three factors of the other
     decks, and the transverse sharing this K_mid needs is out of reach of that deck's
-    mass (the factor would be x 57): so the barriers' share and the transverse factor are
+    mass (the factor would be about x 56): so the barriers' share and the transverse factor are
     held at the means of the 100 ft's and 40 ft's fits (0.51, 2.39), and all moduli and
     all masses are fitted (exactly): x 0.965 and x 1.345 -- a deck 35 % heavier than its
-    slab, barriers and steel (57 lb/ft^2 more: haunches, forms, surfacing the source does
+    slab, barriers and steel (58 lb/ft^2 more: haunches, forms, surfacing the source does
     not give). Two spans (continuous) use the same deck, not fitted again: f1 2.080 Hz,
     K_mid +23 %: the source's two-span K_mid is only 11 % above its single span's, where
     continuity gives 37 % on this deck (and 26 to 34 % on the source's 100 ft bridge).
