@@ -645,7 +645,7 @@ def test_the_fe_grillages_match_the_notes_frequency_and_stiffnesses(bridge, two_
     # span (residuals <= 0.34 %); on 20 elements they move by <= 0.24 % (measured):
     # tolerance 0.5 %. The two spans were not fitted: ``two_spans`` holds their misfits
     # (%, measured on 20 elements, at the geometrically nearest girders; on 40 elements
-    # within 0.4 points of these), which the docstrings of examples.notes_grillage_*
+    # within 0.5 points of these), which the docstrings of examples.notes_grillage_*
     # state; tolerance 0.5 points. The 140 ft's +24 %: its source's two-span K_mid is
     # only 11 % above the single span's, where two continuous spans of this deck give
     # 37 % (the 100 ft's source: 26 to 34 %).
