@@ -134,8 +134,9 @@ def test_lanes_join_into_the_single_recursion(grade):
 def test_short_tracks_filtered_side_by_side_equal_each_alone(tracks):
     # Tracks shorter than two warm-ups run one to a lane, eight a call (the last call's
     # spare lanes refilter a track and flush nothing): every track's segment sums equal,
-    # bit for bit, its own one-lane recursion (the kernel has no fast-math, so a lane's
-    # arithmetic does not depend on its position), and the recursion of the reference.
+    # bit for bit, those of the track filtered alone (that kernel has no fast-math, so a
+    # lane's arithmetic does not depend on its position), and to rounding the one-lane
+    # fast-math kernel and the recursion of the reference.
     from vbictl.profiles import _iri_numba
 
     dx, n = 0.05, 3000
@@ -148,7 +149,8 @@ def test_short_tracks_filtered_side_by_side_equal_each_alone(tracks):
     cuts = [0, 100, 1234, n - base]
     got = _iri_numba.sums_many(zs, x0s, base, dx, cuts)
     for z, x0, row in zip(zs, x0s, got, strict=True):
-        np.testing.assert_array_equal(row, _iri_numba.sums(z, x0, base, dx, cuts))
+        np.testing.assert_array_equal(row, _iri_numba.sums_many([z], [x0], base, dx, cuts)[0])
+        np.testing.assert_allclose(row, _iri_numba.sums(z, x0, base, dx, cuts), rtol=1e-14)
         ref = reference_slopes(z, dx)
         want = [ref[a:b].sum() for a, b in zip(cuts[:-1], cuts[1:])]
         np.testing.assert_allclose(row, want, rtol=1e-12)

@@ -97,15 +97,21 @@ def _gen_source(lanes: int, write: bool) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _kernel(lanes: int, write: bool):
-    key = (lanes, write)
+def _kernel(lanes: int, write: bool, exact: bool = False):
+    """The compiled kernel for ``lanes`` lanes (:func:`_gen_source`).
+
+    ``exact``: without fast-math, so that a recursion gives the same bits in whichever
+    lane it runs -- what :func:`sums_many` needs, as it puts tracks side by side (fused or
+    reordered operations, which the vectorizer chooses lane group by lane group, left
+    them 1e-15 apart). The stretches of one long track keep fast-math: they join to
+    rounding anyway, and its fused multiply-adds are 1.3-1.5x faster there.
+    """
+    key = (lanes, write, exact)
     if key not in _KERNELS:
-        # no fast-math: a track's recursion gives the same bits in whichever lane it runs
-        # (sums_many puts tracks side by side), which fused or reordered operations, chosen
-        # by the vectorizer lane group by lane group, did not (1e-15 apart)
         _KERNELS[key] = compile_generated(
             _gen_source(lanes, write),
-            label=f"vbictl.profiles._iri_numba (lanes={lanes}, write={write})", fastmath=False)
+            label=f"vbictl.profiles._iri_numba (lanes={lanes}, write={write}, exact={exact})",
+            fastmath=not exact)
     return _KERNELS[key]
 
 
@@ -205,8 +211,8 @@ def sums_many(zs, x0s, base, dx, cuts) -> np.ndarray:
     tracks a call, on the tracks laid end to end: each lane does the arithmetic of the
     one-lane recursion and its sums reach only its own track's slots, without a call (and
     its set-up, several times the filtering of a short track) per track. One track runs
-    in the same kernel (its spare lanes filter it again and flush nothing), so a track's
-    sums do not depend on how many were filtered with it. Longer tracks fill the lanes
+    in the same kernel (its spare lanes filter it again and flush nothing), which has no
+    fast-math, so a track's sums do not depend on how many were filtered with it. Longer tracks fill the lanes
     alone, one call each (:func:`sums`).
     """
     coef, to_w, warm = _prepared(dx, base)
@@ -221,7 +227,7 @@ def sums_many(zs, x0s, base, dx, cuts) -> np.ndarray:
     # lane 0 starts from the true state; each row summed on its own, not by a BLAS product
     # whose rounding can depend on how many rows it is given
     w0 = np.ascontiguousarray((np.asarray(x0s, dtype=float)[:, None, :] * to_w).sum(axis=-1))
-    kernel = _kernel(LANES, False)
+    kernel = _kernel(LANES, False, exact=True)
     with slp_vectorized():
         for t0 in range(0, len(zs), LANES):
             real = list(range(t0, min(t0 + LANES, len(zs))))
