@@ -212,8 +212,8 @@ def sums_many(zs, x0s, base, dx, cuts) -> np.ndarray:
     one-lane recursion and its sums reach only its own track's slots, without a call (and
     its set-up, several times the filtering of a short track) per track. One track runs
     in the same kernel (its spare lanes filter it again and flush nothing), which has no
-    fast-math, so a track's sums do not depend on how many were filtered with it. Longer tracks fill the lanes
-    alone, one call each (:func:`sums`).
+    fast-math, so a track's sums do not depend on how many were filtered with it. Longer
+    tracks fill the lanes alone, one call each (:func:`sums`).
     """
     coef, to_w, warm = _prepared(dx, base)
     n = zs[0].size
