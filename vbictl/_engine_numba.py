@@ -536,16 +536,16 @@ def _lanes_sums(phi, dphi, s, k, i, n, w, oq, oqd):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
-def _lanes_couple(w, oY, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, ou):
-    """:func:`_couple` for the group of members from ``b0``: the inputs ``u`` (workspace
-    rows from ``ou``) from the stage's states (rows from ``oY``); ``sp``: the speeds;
-    ``rf``, ``gf``: the profile tables ``(S, 3, na, B or 1)`` flat."""
+def _lanes_couple(w, oY, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp, sp):
+    """:func:`_couple` for the group of members from ``b0``: the contact kinematics of the
+    stage's states (workspace rows from ``oY``), into the rows after them, which make the
+    inputs ``u`` with the vehicle states (:func:`_lanes_layout`); ``sp``: the speeds;
+    ``rf``, ``gf``: the profile tables ``(S, 3, na, Bp)`` flat (``Bp`` 1 for a shared
+    profile)."""
     L = LANES_WIDE
-    for c in range(nv):
-        _st(w, ou + L * c, _ld(w, oY + L * (2 * n + c)))
-    Bp = rf.size // (3 * on.shape[0] * na)  # 1 for a shared profile
+    ou = oY + L * 2 * n
     for i in range(na):
-        o = ((3 * k + s) * na + i) * Bp
+        o = np.uint64(((3 * k + s) * na + i) * Bp)  # unsigned: no wrap-around (_ld)
         if Bp == 1:
             zc, gi = _bc(rf[o]), _bc(gf[o])
         else:
@@ -560,14 +560,21 @@ def _lanes_couple(w, oY, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, ou):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
-def _lanes_row(w, e, end, col, oM, ou):
-    """``sum_e M[e] u[col[e]]`` over the non-zeros ``e`` to ``end`` of one compressed row
-    (the group's values ``M`` and inputs ``u``: workspace rows from ``oM``, ``ou``)."""
-    L = LANES_WIDE
+def _lanes_row(w, ptr, row, col, oM, ou):
+    """``sum_e M[e] u[col[e]]`` over the non-zeros ``e`` of the compressed row ``row``
+    (``ptr``, ``col``: unsigned; the group's values ``M`` and inputs ``u``: workspace rows
+    from ``oM``, ``ou``). Every index is unsigned: a signed one loaded from an array cost
+    numba's negative-index wrap-around, five instructions an index, on each entry."""
+    L, one = np.uint64(LANES_WIDE), np.uint64(1)
+    oM, ou, p = np.uint64(oM), np.uint64(ou), np.uint64(row)
+    e, end = ptr[p], ptr[p + one]
+    if end - e == one:  # a row that copies an input (_compressed): no product, no padding
+        return _ld(w, ou + L * col[e])
     acc = _bc(0.0)
-    for q in range(e, end, 2):  # the rows come padded to multiples of 2 (_compressed)
-        acc = _fma(_ld(w, oM + L * q), _ld(w, ou + L * col[q]),
-                   _fma(_ld(w, oM + L * (q + 1)), _ld(w, ou + L * col[q + 1]), acc))
+    while e < end:  # the other rows come padded to pairs (_compressed)
+        acc = _fma(_ld(w, oM + L * e), _ld(w, ou + L * col[e]),
+                   _fma(_ld(w, oM + L * (e + one)), _ld(w, ou + L * col[e + one]), acc))
+        e += np.uint64(2)
     return acc
 
 
@@ -576,7 +583,7 @@ def _lanes_rows(w, lo, hi, ptr, col, oM, ou, oout):
     """:func:`_sparse_rows` for the group: its rows ``lo`` to ``hi`` into the workspace
     rows from ``oout``."""
     for row in range(lo, hi):
-        _st(w, oout + LANES_WIDE * row, _lanes_row(w, ptr[row], ptr[row + 1], col, oM, ou))
+        _st(w, oout + LANES_WIDE * row, _lanes_row(w, ptr, row, col, oM, ou))
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
@@ -598,15 +605,18 @@ def _lanes_rk(w, d, row, oyt, okacc, oyo, c, mode):
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
 def _lanes_advance(w, oY, s, k, n, nv, na, phi, on, oP, oW, ovf, ofw, onl, oyt, okacc, c,
-                   mode, oyo):
+                   mode, oyo, oV, vptr, vcol, ou):
     """:func:`_advance` for the group: the modal accelerations and the RK4 sums, one mode
     at a time over all of the group's lanes (``oP``: the modal parameters, rows ``Minv``,
-    ``C/M``, ``K/M`` of each mode in turn)."""
+    ``C/M``, ``K/M`` of each mode in turn; ``ovf``: the road forces are its rows ``nv``
+    on). The vehicle states' derivatives, rows ``0`` to ``nv`` of the vehicle matrix
+    (non-zeros from ``oV``) times the stage's inputs (from ``ou``), go straight into their
+    RK4 sums, never stored."""
     L = LANES_WIDE
     m = 0
     for i in range(na):
         if on[k, s, i]:
-            onl[m] = i
+            onl[np.uint64(m)] = i
             _st(w, ofw + L * m, _sub(_ld(w, ovf + L * (nv + i)), _ld(w, oW + L * i)))
             m += 1
     # the last two axles' f - W stay in registers across the modes (and their indices
@@ -629,7 +639,8 @@ def _lanes_advance(w, oY, s, k, n, nv, na, phi, on, oP, oW, ovf, ofw, onl, oyt, 
         _lanes_rk(w, qd, j, oyt, okacc, oyo, c, mode)
         _lanes_rk(w, qdd, n + j, oyt, okacc, oyo, c, mode)
     for r_ in range(nv):
-        _lanes_rk(w, _ld(w, ovf + L * r_), 2 * n + r_, oyt, okacc, oyo, c, mode)
+        _lanes_rk(w, _lanes_row(w, vptr, r_, vcol, oV, ou), 2 * n + r_, oyt,
+                  okacc, oyo, c, mode)
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, inline="always")
@@ -658,7 +669,7 @@ def _lanes_note(w, k, oyt, ou, of, n, nv, na, phi_out, oA, aptr, acol, oW, windo
         ot += L * na
         _st(w, ot, _vmin(_ld(w, ot), contact))
     for a in range(n_acc):
-        acc = _vabs(_lanes_row(w, aptr[a], aptr[a + 1], acol, oA, ou))
+        acc = _vabs(_lanes_row(w, aptr, a, acol, oA, ou))
         ot = oc + L * (2 * na + a)
         _st(w, ot, _vmax(_ld(w, ot), acc))
 
@@ -666,14 +677,18 @@ def _lanes_note(w, k, oyt, ou, of, n, nv, na, phi_out, oA, aptr, acol, oW, windo
 @njit(cache=True, nogil=True)
 def _lanes_layout(n, nx, na, nnz_v, nnz_a, n_rec):
     """The rows of :func:`_kernel_lanes`'s workspace: the offsets of the states (now, the
-    two stage states, the RK4 sum), the inputs and vehicle rows (this stage's, the left
-    limits'), ``f - W`` of the axles on the span, the modal parameters, the vehicle and
-    acceleration non-zeros, the static loads, the speeds, the records; and their total."""
+    two stage states), the RK4 sum, the road forces (this stage's, the left limits'),
+    ``f - W`` of the axles on the span, the modal parameters, the vehicle and
+    acceleration non-zeros, the static loads, the speeds, the records; and their total.
+
+    Each state is followed by its stage's contact kinematics and a row of zeros
+    (:func:`_compressed`'s padding), so that its rows from ``2 n`` on are the inputs ``u =
+    [x_v; zc; zc_dot]`` with no copy of the vehicle states (they were ~5 % of the time)."""
     nv = nx - 2 * n
-    nu, nr = nv + 2 * na, nv + na
-    oyt, oya, oyb, okacc = 0, nx, 2 * nx, 3 * nx
-    ou, oul = 4 * nx, 4 * nx + nu + 1  # and a row of zeros each (_compressed's padding)
-    ovf, ovfl = ou + 2 * (nu + 1), ou + 2 * (nu + 1) + nr
+    nr = nv + na
+    ny = nx + 2 * na + 1
+    oyt, oya, oyb, okacc = 0, ny, 2 * ny, 3 * ny
+    ovf, ovfl = okacc + nx, okacc + nx + nr
     ofw = ovf + 2 * nr
     oP = ofw + max(na, 1)
     oV = oP + 3 * n
@@ -681,8 +696,7 @@ def _lanes_layout(n, nx, na, nnz_v, nnz_a, n_rec):
     oW = oA + nnz_a
     osp = oW + na
     orec = osp + 1
-    return (oyt, oya, oyb, okacc, ou, oul, ovf, ovfl, ofw, oP, oV, oA, oW, osp, orec,
-            orec + n_rec)
+    return (oyt, oya, oyb, okacc, ovf, ovfl, ofw, oP, oV, oA, oW, osp, orec, orec + n_rec)
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, _nrt=False)
@@ -707,17 +721,19 @@ def _kernel_lanes(h, phi, dphi, on, reuse, rf, gf, phi_out, P3, spd, Vc, vptr, v
     na = W.shape[0]
     nx = y.shape[0]
     nv = nx - 2 * n
-    nu = nv + 2 * na
     nr = nv + na
     L = LANES_WIDE
+    # the profile's members, 1 for a shared profile: once here, not in every stage (an
+    # integer division)
+    Bp = rf.size // (3 * S * max(na, 1))
     rec = (w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, cl_max, cl_min, al_max)
     n_rec = 0
     for a in rec:
         n_rec += a.shape[0]
-    (oyt, oya, oyb, okacc, ou, oul, ovf, ovfl, ofw, oP, oV, oA, oW, osp, orec,
+    (oyt, oya, oyb, okacc, ovf, ovfl, ofw, oP, oV, oA, oW, osp, orec,
      _) = _lanes_layout(n, nx, na, Vc.shape[0], Ac.shape[0], n_rec)
-    _st(w, L * (ou + nu), _bc(0.0))
-    _st(w, L * (oul + nu), _bc(0.0))
+    for oy in (oyt, oya, oyb):  # the zero input after each state's (the RK4 sums write
+        _st(w, L * (oy + nx + 2 * na), _bc(0.0))  # rows below nx only)
     for b0 in range(0, y.shape[1], L):
         _lanes_in(y, b0, w, L * oyt)
         _lanes_in(P3, b0, w, L * oP)
@@ -731,38 +747,37 @@ def _kernel_lanes(h, phi, dphi, on, reuse, rf, gf, phi_out, P3, spd, Vc, vptr, v
             o += a.shape[0]
         sp = _ld(w, L * osp)
         yt, ya, yb = L * oyt, L * oya, L * oyb
-        u, ul, vf, vfl = L * ou, L * oul, L * ovf, L * ovfl
+        vf, vfl = L * ovf, L * ovfl
+        u2 = L * 2 * n  # a state's inputs, from its offset (_lanes_layout)
         for k in range(S):
             dt = _div(_bc(h[k]), sp)
             half = _mul(_bc(0.5), dt)
-            if k > 0 and reuse[k]:  # as in _kernel: the left limits are stage 0's
-                u, ul = ul, u
-                vf, vfl = vfl, vf
-                _lanes_rows(w, 0, nv, vptr, vcol, L * oV, u, vf)
+            if k > 0 and reuse[k]:  # as in _kernel: the left limits are stage 0's (the
+                vf, vfl = vfl, vf  # kinematics are yt's already)
             else:
-                _lanes_couple(w, yt, 0, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, u)
-                _lanes_rows(w, 0, nr, vptr, vcol, L * oV, u, vf)
-            _lanes_note(w, k, yt, u, vf, n, nv, na, phi_out, L * oA, aptr, acol, L * oW,
+                _lanes_couple(w, yt, 0, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp, sp)
+                _lanes_rows(w, nv, nr, vptr, vcol, L * oV, yt + u2, vf)
+            _lanes_note(w, k, yt, yt + u2, vf, n, nv, na, phi_out, L * oA, aptr, acol, L * oW,
                         window, L * orec, False)
             _lanes_advance(w, yt, 0, k, n, nv, na, phi, on, L * oP, L * oW, vf, L * ofw, onl,
-                           yt, L * okacc, half, 0, ya)
+                           yt, L * okacc, half, 0, ya, L * oV, vptr, vcol, yt + u2)
             src, dst = ya, yb
             for mode in range(1, 4):
                 s = 1 if mode < 3 else 2
                 c = half if mode == 1 else (dt if mode == 2 else _mul(_bc(1.0 / 6.0), dt))
-                _lanes_couple(w, src, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, ul)
-                _lanes_rows(w, 0, nr, vptr, vcol, L * oV, ul, vfl)
+                _lanes_couple(w, src, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp, sp)
+                _lanes_rows(w, nv, nr, vptr, vcol, L * oV, src + u2, vfl)
                 _lanes_advance(w, src, s, k, n, nv, na, phi, on, L * oP, L * oW, vfl,
-                               L * ofw, onl, yt, L * okacc, c, mode, dst)
+                               L * ofw, onl, yt, L * okacc, c, mode, dst, L * oV, vptr, vcol,
+                               src + u2)
                 src, dst = dst, src
             yt, yb = yb, yt
-            _lanes_couple(w, yt, 2, k, b0, n, nv, na, phi, dphi, on, rf, gf, sp, ul)
-            _lanes_rows(w, nv, nr, vptr, vcol, L * oV, ul, vfl)
-            _lanes_note(w, k, yt, ul, vfl, n, nv, na, phi_out, L * oA, aptr, acol, L * oW,
+            _lanes_couple(w, yt, 2, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp, sp)
+            _lanes_rows(w, nv, nr, vptr, vcol, L * oV, yt + u2, vfl)
+            _lanes_note(w, k, yt, yt + u2, vfl, n, nv, na, phi_out, L * oA, aptr, acol, L * oW,
                         window, L * orec, True)
-        u, ul = ul, u
         vf, vfl = vfl, vf
-        _lanes_note(w, S, yt, u, vf, n, nv, na, phi_out, L * oA, aptr, acol, L * oW, window,
+        _lanes_note(w, S, yt, yt + u2, vf, n, nv, na, phi_out, L * oA, aptr, acol, L * oW, window,
                     L * orec, False)
         _lanes_out(w, yt, y, b0)
         o = orec
@@ -785,13 +800,21 @@ def _compressed(a, pad: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     batch-last, ``(non-zeros, B)``. With ``pad`` > 1 every row has a multiple of ``pad``
     entries, at least ``pad``, for a kernel that takes them ``pad`` at a time with no
     loop for the rest: the added ones are zeros in a column ``cols`` (one past the last,
-    where :func:`_kernel_lanes` keeps a zero input)."""
+    where :func:`_kernel_lanes` keeps a zero input), except in a row whose one non-zero is
+    1 for every member (a kinematic row, ``x' = v``): it keeps its one entry, which tells
+    the kernel to copy the input."""
     a = np.asarray(a, dtype=float)
     ptr, col = _nonzero_columns(a)
     if pad > 1:
         a = np.concatenate([a, np.zeros(a.shape[:2] + (1,))], axis=2)
         counts = np.diff(ptr)
         padded = np.maximum(-(-counts // pad), 1) * pad
+        # a row whose one non-zero is 1 for every member copies an input (x' = v): its
+        # single entry, unpadded, tells the kernel so
+        copies = counts == 1
+        copies[copies] = np.all(a[:, np.flatnonzero(copies), col[ptr[:-1][copies]]] == 1.0,
+                                axis=0)
+        padded[copies] = 1
         col = np.concatenate([np.concatenate([col[ptr[i]:ptr[i + 1]],
                                               np.full(padded[i] - counts[i], a.shape[2] - 1)])
                               for i in range(counts.size)]).astype(np.int64)
@@ -857,7 +880,7 @@ def _generic_call(P, full: bool, window, lanes: int = 1):
         # two entries a pass, the columns unsigned (numba then leaves out the wrap-around
         # of negative indices); the modal parameters one (3 n, B) array, the three of each
         # mode in turn; the tables step first, the profile's flat
-        vehicle, accel = ((v, p, c.astype(np.uint64))
+        vehicle, accel = ((v, p.astype(np.uint64), c.astype(np.uint64))
                           for v, p, c in (_compressed(padded(a), 2) for a in (P.vehicle, P.accel)))
         modal = (batch_last(np.stack(modal, axis=2).reshape(Bpad, -1)),)
         tables = tuple(np.swapaxes(a, 0, 1) for a in tables)
