@@ -138,8 +138,9 @@ def test_wide_summaries_of_many_modes_choose_the_lanes_kernel():
     small = fleet_problem(B=3, n=8, n_vehicles=2, steps=50)
     assert_same(_engine.run(small, record="summary", backend="numba"),
                 _engine_numba.run_lanes(small, None), rtol=0.0)
-    # full records, few modes an axle, or a batch of less than two groups: generic
-    for other, full in ((P, True), (fleet_problem(B=20, n=8, n_vehicles=3, steps=50), False),
+    # full records, many mode-axle terms with few modes an axle, or a batch of less than
+    # two groups: generic
+    for other, full in ((P, True), (fleet_problem(B=20, n=16, n_vehicles=8, steps=50), False),
                         (fleet_problem(B=9, n=8, n_vehicles=2, steps=50), False)):
         assert [c.spec["kernel"] for c in _engine_numba._candidates(other, full, None)] == \
             ["generic"]

@@ -1121,8 +1121,12 @@ def written_out(n, nv, na) -> bool:
 
 
 #: Fewest modes per axle for which a summary of a layout the generic kernel takes runs the
-#: lanes kernel instead.
+#: lanes kernel instead, whatever its mode-axle terms (:data:`LANES_MAX_TERMS`).
 LANES_MIN_MODES_PER_AXLE = 4
+
+#: Most mode-axle terms for which such a summary runs the lanes kernel with fewer modes
+#: an axle than :data:`LANES_MIN_MODES_PER_AXLE`.
+LANES_MAX_TERMS = 120
 
 
 def lanes_fit(n, na, B=None) -> bool:
@@ -1132,14 +1136,19 @@ def lanes_fit(n, na, B=None) -> bool:
     Where the modes outnumber the axles :data:`LANES_MIN_MODES_PER_AXLE` times or more
     (per member-step, 256 members, 2,000 steps: 30 modes x 1 vehicle 139-150 ns against
     206-210, 10 x 1 72-75 against 95-97, 10 x 2 98-104 against 123-125, 20 x 4 224-236
-    against 266-284); with more axles a mode the lanes' short passes over a few modes,
-    a vehicle's matrix rows, lose what the L1 cache gains (10 x 4 181-194 against 179-185,
-    10 x 8 328-378 against 283-319). Given the batch ``B`` (``backend="auto"``), also at
-    least two groups of lanes: the padding of the last group is work for nothing.
-    Without it (``backend="numba"``) the layout alone decides, so that the chunks of a
-    sweep, which must repeat exactly, all run one kernel whatever their size.
+    against 266-284), or there are at most :data:`LANES_MAX_TERMS` mode-axle terms (since
+    the vehicle rows' indices are unsigned, in one process: 10 x 8 250-276 against
+    276-284, 5 x 8 172-176 against 228-241, 10 x 4 148-153 against 176, 8 x 4 129-132
+    against 147-150, 4 x 16 299-325 against 397-401, 2 x 24 449-484 against 567-570).
+    With more terms and fewer modes an axle the two are even or the generic kernel is
+    ahead (20 x 8 371-406 against 379-384, 10 x 16 437-511 against 473-475, 30 x 8
+    503-520 against 485-498). Given the batch ``B`` (``backend="auto"``), also at least
+    two groups of lanes: the padding of the last group is work for nothing. Without it
+    (``backend="numba"``) the layout alone decides, so that the chunks of a sweep, which
+    must repeat exactly, all run one kernel whatever their size.
     """
-    return n >= LANES_MIN_MODES_PER_AXLE * na and (B is None or B >= 2 * LANES_WIDE)
+    return ((n >= LANES_MIN_MODES_PER_AXLE * na or n * na <= LANES_MAX_TERMS)
+            and (B is None or B >= 2 * LANES_WIDE))
 
 
 def _special_kernel(*key):
@@ -1384,8 +1393,8 @@ def common_specs() -> list[tuple[str, dict]]:
     """``(label, spec)`` of the kernels :func:`vbictl._jit.warmup` compiles: the generic
     kernel (every :func:`~vbictl.crossing_response`), the generated kernels of the
     studies' layouts -- one, two and three modes under a :class:`~vbictl.SprungMass`, a
-    shared road and one per member -- and the lanes kernel (batches of many modes,
-    :func:`lanes_fit`)."""
+    shared road and one per member -- and the lanes kernel (batches of many modes, or
+    of many modes and vehicles, :func:`lanes_fit`)."""
     from .vehicles import MovingForce, SprungMass
 
     specs = [("crossing_response (any layout)", {"module": __name__, "kernel": "generic"})]
@@ -1404,6 +1413,7 @@ def common_specs() -> list[tuple[str, dict]]:
                 label = (f"batch: {n} mode{'s' * (n > 1)}, {type(vehicle).__name__}, "
                          f"{'a profile per member' if per_member else 'shared profile'}")
                 specs.append((label, {"module": __name__, "kernel": "special", "key": key}))
-    # the batches of many modes (lanes_fit), any layout
-    specs.append(("batch: many modes (any layout)", {"module": __name__, "kernel": "lanes"}))
+    # the batches of many modes or of many modes and vehicles (lanes_fit), any layout
+    specs.append(("batch: many modes or vehicles (any layout)",
+                  {"module": __name__, "kernel": "lanes"}))
     return specs
