@@ -1252,8 +1252,8 @@ COST_LANES = (2e-8, 0.55e-9, 0.0)
 #: its source, ``a + (chars / 1e4) ** b`` (8 s for one mode and a sprung mass, 40 kB of
 #: source; 23 s for five modes, 85 kB).
 COMPILE_GENERIC = 20.0
-#: Estimated CPU seconds to compile the lanes kernel.
-COMPILE_LANES = 12.0
+#: Estimated CPU seconds to compile the lanes kernel (14.3-14.9 s measured, empty cache).
+COMPILE_LANES = 15.0
 COMPILE_SPECIAL = (2.0, 1.4)
 
 #: CPU seconds lost so far on a fallback, per kernel not yet compiled (ski rental).

@@ -84,9 +84,14 @@ class GirderDeck:
     diaphragm_section: tuple[float, float, float] | None = None
     name: str = field(default="deck", compare=False)
 
-    def scaled(self, **changes) -> GirderDeck:
-        """A copy with some fields changed (the calibration's trial decks)."""
-        return replace(self, **changes)
+    def factored(self, stiffness_factor: float = 1.0, barrier_factor: float = 1.0,
+                 transverse_factor: float = 1.0, mass_factor: float = 1.0) -> GirderDeck:
+        """The deck with the calibration's factors (:data:`FACTORS`): every modulus times
+        ``stiffness_factor``, the others as the fields of those names -- what
+        :func:`calibrate` tries, and what a stored calibration rebuilds."""
+        return replace(self, E_girder=self.E_girder * stiffness_factor,
+                       E_deck=self.E_deck * stiffness_factor, barrier_factor=barrier_factor,
+                       transverse_factor=transverse_factor, mass_factor=mass_factor)
 
     # -- derived ------------------------------------------------------------------------------
     @property
@@ -336,12 +341,7 @@ def calibrate(deck: GirderDeck, frequency: float, stiffness: list,
         return values
 
     def residuals(p):
-        f = factors(p)
-        e = f["stiffness_factor"]
-        grid = build(deck.scaled(E_girder=deck.E_girder * e, E_deck=deck.E_deck * e,
-                                 barrier_factor=f["barrier_factor"],
-                                 transverse_factor=f["transverse_factor"],
-                                 mass_factor=f["mass_factor"]))
+        grid = build(deck.factored(**factors(p)))
         out = [np.log(first_frequency(grid) / frequency)]
         out += [np.log(midspan_stiffness(grid, w, g) / k) for w, g, k in stiffness]
         return out

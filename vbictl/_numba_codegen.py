@@ -85,8 +85,8 @@ def slp_vectorized(loops: bool = True):
     over modes or matrix entries instead, gathering each lane's values.
     """
     saved = getattr(_numba_config, "SLP_VECTORIZE", None)
-    saved_loops = _numba_config.LOOP_VECTORIZE
-    if saved is None:  # a numba without the setting: compile as it would anyway
+    saved_loops = getattr(_numba_config, "LOOP_VECTORIZE", None)
+    if saved is None or saved_loops is None:  # a numba without them: compile as it would
         yield
         return
     _numba_config.SLP_VECTORIZE = 1

@@ -298,19 +298,13 @@ def _notes_deck(bridge: int, n_spans: int, elements_per_span: int = 40,
     a = dict(inputs)
     n, S, overhang = a.pop("n_girders"), a.pop("girder_spacing"), a.pop("overhang")
     factors = a.pop("calibrated")
-    if not calibrated:
-        factors = dict.fromkeys(factors, 1.0)
-    factors = {"mass_factor": 1.0, **factors}
-    e = factors["stiffness_factor"]
-    a["E_girder"], a["E_deck"] = e * a["E_girder"], e * a["E_deck"]
     w = facts["wheel_spacing"]
     wheels = sorted({round(p + sgn * w / 2, 9) for p in facts["paths"] for sgn in (-1, 1)})
-    return GirderDeck(
+    deck = GirderDeck(
         span_lengths=(facts["span"],) * n_spans, girder_lines=tuple(S * np.arange(n)),
         edges=(-overhang, (n - 1) * S + overhang), extra_lines=tuple(wheels),
-        elements_per_span=elements_per_span, barrier_factor=factors["barrier_factor"],
-        transverse_factor=factors["transverse_factor"], mass_factor=factors["mass_factor"],
-        name=f"{bridge} ft, {n_spans} span(s)", **a)
+        elements_per_span=elements_per_span, name=f"{bridge} ft, {n_spans} span(s)", **a)
+    return deck.factored(**factors) if calibrated else deck
 
 
 def _deck_100ft(n_spans: int, elements_per_span: int = 40, calibrated: bool = True):
