@@ -434,12 +434,14 @@ def test_warmup_fills_the_cache_a_later_process_runs_from(tmp_path):
 
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "VBICTL_CACHE_DIR": str(tmp_path),
            "VBICTL_BACKGROUND_COMPILE": "0"}
-    warm = ("from vbictl import _engine_numba as e, _jit\n"
+    warm = ("from vbictl import _crossing, _engine_numba as e, _jit\n"
+            "assert _crossing._compiled_fill('auto') is None  # not compiled: numpy fills\n"
             "specs = [s for s in e.common_specs()\n"
             "         if s[0] == 'batch: 1 mode, SprungMass, shared profile']\n"
             "e.common_specs = lambda: specs\n"
             "rows = _jit.warmup(show_progress=False)\n"
-            "assert [r['kernel'] for r in rows] == [specs[0][0]]\n")
+            "tables = 'studies: road tables of a profile per member'\n"
+            "assert [r['kernel'] for r in rows] == [specs[0][0], tables], rows\n")
     subprocess.run([sys.executable, "-c", warm], env=env, check=True)
     use = ("import numpy as np, vbictl as vb\n"
            "from vbictl import _engine_numba as e\n"
@@ -452,7 +454,11 @@ def test_warmup_fills_the_cache_a_later_process_runs_from(tmp_path):
            "bridge = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=5e4)\n"
            "truck = vb.SprungMass.from_frequency(8e3, 3.0, 0.1)\n"
            "vb.batch_crossings(bridge, truck, speeds=[15.0, 20.0])\n"
-           "assert seen == [('special', True)], seen\n")
+           "assert seen == [('special', True)], seen\n"
+           # the studies' road tables: compiled too, so "auto" fills them compiled
+           "from vbictl import _crossing, _jit, _tables_numba\n"
+           "assert _jit.ready(_tables_numba.fill, _tables_numba.signature())\n"
+           "assert _crossing._compiled_fill('auto') is _tables_numba.fill\n")
     subprocess.run([sys.executable, "-c", use], env=env, check=True)
 
 

@@ -570,18 +570,22 @@ def test_lift_off_warns_once_per_call():
         vb.event_sequence(bridge, [veh] * 30, road, 30.0)
 
 
-def test_member_tables_of_shared_grids_equal_each_members_own():
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_member_tables_of_shared_grids_equal_each_members_own(backend):
     # profiles on one sample grid are interpolated together: the same values as one by one,
     # bit for bit, with each axle's own speed ratio (an array per axle, as axle_layout
     # gives, once broadcast against the members) and across the fill's blocks (24,000
-    # stage points of 6 members: five blocks)
+    # stage points of 6 members: five blocks); numba's compiled loop rounds as numpy does
     from vbictl._crossing import member_tables, profile_tables
+
+    if backend == "numba":
+        pytest.importorskip("numba")
 
     roads = [vb.iso8608_profile(30.0, 0.1, road_class="B", seed=k) for k in range(3)]
     roads += [None, roads[1].shift(0.3), vb.iso8608_profile(31.0, 0.2, road_class="C", seed=9)]
     xs = np.sort(np.random.default_rng(0).uniform(5.0, 25.0, (3, 4000)), axis=1)
     axles = (np.array([0.0, 4.0]), np.array([1.0, 0.98]))
-    r, g = member_tables(roads, xs, axles)
+    r, g = member_tables(roads, xs, axles, backend=backend)
     for i, road in enumerate(roads):
         own_r, own_g = profile_tables(road, xs, axles)
         np.testing.assert_array_equal(r[:, :, i], own_r)

@@ -127,9 +127,10 @@ def breakpoints(bridge, profiles, axles, bridge_start, x_end):
     pts = [(bridge_start + off) / rho, (bridge_start + bridge.length + off) / rho]
     if not isinstance(profiles, list):
         profiles = [profiles]
-    for profile in profiles:
-        if profile is None:
-            continue
+    # profiles on one sample grid (a Monte Carlo's realisations) have the same samples'
+    # stations: once per grid (per profile, the sort of their union was 5 % of a study)
+    grids = {(p.start, p.dx, len(p)): p for p in profiles if p is not None}
+    for profile in grids.values():
         for o, r in zip(off, rho):
             # Profile samples under this axle: its station r x - o on a sample.
             k0 = max(0, int(np.floor((0.0 - o - profile.start) / profile.dx)))
@@ -176,20 +177,25 @@ def profile_tables(profile, xs, axles):
     return profile.elevation_at(axle), rho * profile.slope_at(axle)
 
 
-def member_tables(profiles, xs, axles):
+def member_tables(profiles, xs, axles, backend="numpy"):
     """``(r, g)``, ``xs.shape + (members, na)``: :func:`profile_tables` of each member's
     own profile. Profiles on one sample grid (start, spacing, length: a Monte Carlo's
     realisations) share the interval lookup, done once for the group, and are
     interpolated together -- the same arithmetic on each sample, so the same values. The
     arrays are views of members-last storage, the layout the compiled kernels read.
 
-    The tables are filled in blocks of stage points whose ``(points, members)`` work
-    arrays stay in the cache: whole-table temporaries (five of 140 MB for 512 members
-    at 5,760 steps) made this 70 % of a Monte Carlo chunk's time outside the engine.
+    ``backend`` (a crossing's, resolved or ``"auto"``): with numba, a group is filled by
+    the compiled loop of :mod:`vbictl._tables_numba` (same bits, ~3x faster; ``"auto"``
+    takes it once it is compiled). numpy fills the tables in blocks of stage points
+    whose ``(points, members)`` work arrays stay in the cache: whole-table temporaries
+    (five of 140 MB for 512 members at 5,760 steps) made this 70 % of a Monte Carlo
+    chunk's time outside the engine.
     """
     off, rho = axles
-    r = np.zeros(xs.shape + (off.size, len(profiles)))
-    g = np.zeros_like(r)
+    # np.zeros, not zeros_like: the pages come zeroed from the system when first written
+    # (zeros_like writes its zeros: 10 % of a Monte Carlo sample's table time)
+    shape = xs.shape + (off.size, len(profiles))
+    r, g = np.zeros(shape), np.zeros(shape)
     groups: dict = {}
     for i, p in enumerate(profiles):
         if p is not None:  # a smooth road: zeros
@@ -198,11 +204,18 @@ def member_tables(profiles, xs, axles):
     ratio = np.broadcast_to(rho, axle.shape).reshape(-1)  # each stage point's axle's
     r_rows, g_rows = r.reshape(-1, r.shape[-1]), g.reshape(-1, g.shape[-1])
     block = max(1, 2 ** 15 // max(1, len(profiles)))
+    fill = _compiled_fill(backend) if groups else None
     for idx in groups.values():
         first = profiles[idx[0]]
         k, frac = first._interval(axle, "elevation_at")
-        k, frac = k.reshape(-1), frac.reshape(-1)
-        e = np.stack([profiles[i].elevation for i in idx], axis=1)  # (samples, members)
+        # only the samples the points read (the start's one point: two, not the road)
+        k0, k1 = int(k.min()), int(k.max()) + 2
+        k, frac = k.reshape(-1) - k0, frac.reshape(-1)
+        if fill is not None:
+            fill(np.stack([profiles[i].elevation[k0:k1] for i in idx]), k, frac, ratio,
+                 float(first.dx), np.asarray(idx, dtype=np.int64), r_rows, g_rows)
+            continue
+        e = np.stack([profiles[i].elevation[k0:k1] for i in idx], axis=1)  # (samples, members)
         rise = np.diff(e, axis=0)  # e[k + 1] - e[k], as Profile.elevation_at forms it
         where = idx if len(idx) < len(profiles) else slice(None)
         for p0 in range(0, k.size, block):
@@ -216,6 +229,21 @@ def member_tables(profiles, xs, axles):
             step *= ratio[sl, None]
             g_rows[sl, where] = step
     return np.swapaxes(r, -1, -2), np.swapaxes(g, -1, -2)
+
+
+def _compiled_fill(backend):
+    """:func:`vbictl._tables_numba.fill` when ``backend`` runs numba and, for ``"auto"``,
+    it is compiled (else it starts compiling in the background); None: fill with numpy."""
+    from ._backend import numba_available
+
+    if backend == "numpy" or not numba_available():
+        return None
+    from . import _jit, _tables_numba
+
+    if backend == "auto" and not _jit.ready(_tables_numba.fill, _tables_numba.signature()):
+        _jit.compile_in_background(_tables_numba.SPEC)
+        return None
+    return _tables_numba.fill
 
 
 def memory_limit() -> int:

@@ -215,16 +215,18 @@ def warmup(*, show_progress: bool | None = None) -> list[dict]:
     >>> [r["kernel"] for r in rows][:2]  # doctest: +SKIP
     ['crossing_response (any layout)', 'batch: 1 mode, SprungMass, shared profile']
     """
+    import importlib
+
     from tqdm.auto import tqdm
 
-    from . import _engine_numba
+    from . import _engine_numba, _tables_numba
 
-    specs = _engine_numba.common_specs()
+    specs = _engine_numba.common_specs() + _tables_numba.common_specs()
     rows = []
     for label, spec in tqdm(specs, desc="vbictl warmup", unit="kernel",
                             disable=None if show_progress is None else not show_progress):
         c0 = time.process_time()
-        _engine_numba.compile_spec(spec)
+        importlib.import_module(spec["module"]).compile_spec(spec)
         rows.append({"kernel": label, "seconds": time.process_time() - c0})
     return rows
 

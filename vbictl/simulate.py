@@ -1021,7 +1021,7 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
         if shared_profile:
             r, g = shared[0][:, :, None], shared[1][:, :, None]
         else:
-            r, g = member_tables(profile_list[sl], xs, axles)
+            r, g = member_tables(profile_list[sl], xs, axles, backend=backend)
         problem = _engine.EngineProblem(
             h=np.diff(x), phi=phi, dphi=dphi, r=r, g=g, phi_out=ref_b.output_shapes(pts),
             M=M[sl], C=C[sl], K=K[sl], speed=speeds[sl], vehicle=V[sl], accel=accel[sl],

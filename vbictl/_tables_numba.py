@@ -1,0 +1,68 @@
+"""The members' road tables as one compiled loop (optional: ``pip install vbictl[fast]``).
+
+Private, and imported only where numba is installed: :func:`vbictl._crossing.member_tables`
+calls :func:`fill` for the profiles of one sample grid (a Monte Carlo's realisations).
+numpy forms the same tables in blocks of stage points, with a gather, a product and a
+copy per block (95 us a member at 2,880 steps, 1 in samples); this loop reads each
+elevation pair once and writes both tables in one pass, ~40 us a member, most of it
+writing the tables' 140 kB a member (a Monte Carlo of 2,048 samples, in one process).
+It rounds every operation as numpy does (no fast-math), so both give the same bits.
+
+It compiles in about 0.7 s of CPU, once per installation (numba's ``cache=True``; ``vbictl
+warmup`` covers it); ``backend="auto"`` fills with numpy until it is compiled, in the
+background as the engine's kernels are (:mod:`vbictl._jit`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+#: What :mod:`vbictl._jit` needs to compile :func:`fill` in a child process.
+SPEC = {"module": __name__, "kernel": "member tables"}
+
+
+@njit(cache=True, nogil=True)
+def fill(elevations, k, frac, ratio, dx, columns, r, g):  # pragma: no cover - compiled
+    """Write each member's road into its column of the tables.
+
+    ``elevations`` ``(G, samples)``: the group's profiles, one row each; ``k``, ``frac``,
+    ``ratio`` ``(P,)``: each stage point's sample interval, its fraction of the way
+    along it and its axle's speed ratio; ``columns`` ``(G,)``: each profile's member
+    column in ``r`` and ``g`` ``(P, members)``, the elevation and its rate per unit
+    reference travel: ``e[k] + frac (e[k+1] - e[k])`` and ``(e[k+1] - e[k]) / dx ratio``,
+    as :meth:`vbictl.Profile.elevation_at` and ``slope_at`` form them.
+    """
+    # Point by point, members inner: a point's writes are one stretch of a row of the
+    # tables, and the elevation rows' cache lines serve the next points (same or next k).
+    for p in range(k.shape[0]):
+        kp, f, q = k[p], frac[p], ratio[p]
+        for j in range(elevations.shape[0]):
+            e0 = elevations[j, kp]
+            rise = elevations[j, kp + 1] - e0
+            r[p, columns[j]] = e0 + f * rise
+            g[p, columns[j]] = rise / dx * q
+
+
+def _dummy_args():
+    """Arguments of :func:`fill`'s one signature, the types ``member_tables`` passes: C
+    arrays of float64 (``int64`` indices) and a float spacing."""
+    e, i, x = np.zeros((1, 2)), np.zeros(1, dtype=np.int64), np.zeros(1)
+    return e, i, x, x, 1.0, i, np.zeros((1, 1)), np.zeros((1, 1))
+
+
+def signature() -> tuple:
+    """numba's argument types of :func:`fill` (for :func:`vbictl._jit.ready`)."""
+    from ._jit import signature as of
+
+    return of(fill, _dummy_args())
+
+
+def compile_spec(spec: dict | None = None) -> None:
+    """Compile :func:`fill` (or load it from numba's cache) for the tables' argument types."""
+    fill(*_dummy_args())
+
+
+def common_specs() -> list[tuple[str, dict]]:
+    """``(label, spec)`` for :func:`vbictl._jit.warmup`."""
+    return [("studies: road tables of a profile per member", SPEC)]
