@@ -441,7 +441,8 @@ def test_warmup_fills_the_cache_a_later_process_runs_from(tmp_path):
             "e.common_specs = lambda: specs\n"
             "rows = _jit.warmup(show_progress=False)\n"
             "tables = 'studies: road tables of a profile per member'\n"
-            "assert [r['kernel'] for r in rows] == [specs[0][0], tables], rows\n")
+            "phases = 'ISO 8608 profiles: harmonic coefficients'\n"
+            "assert [r['kernel'] for r in rows] == [specs[0][0], tables, phases], rows\n")
     subprocess.run([sys.executable, "-c", warm], env=env, check=True)
     use = ("import numpy as np, vbictl as vb\n"
            "from vbictl import _engine_numba as e\n"
@@ -457,7 +458,8 @@ def test_warmup_fills_the_cache_a_later_process_runs_from(tmp_path):
            "assert seen == [('special', True)], seen\n"
            # the studies' road tables: compiled too, so "auto" fills them compiled
            "from vbictl import _crossing, _jit, _tables_numba\n"
-           "assert _jit.ready(_tables_numba.fill, _tables_numba.signature())\n"
+           "assert _jit.ready(_tables_numba.fill,\n"
+           "                  _jit.signature(_tables_numba.fill, _tables_numba.dummy_args()))\n"
            "assert _crossing._compiled_fill('auto') is _tables_numba.fill\n")
     subprocess.run([sys.executable, "-c", use], env=env, check=True)
 

@@ -84,6 +84,27 @@ def test_realisations_made_together_equal_each_made_alone(monkeypatch, kwargs):
     assert [p.name for p in together][:2] == ["a", alone.name]
 
 
+@pytest.mark.parametrize("kwargs", [dict(road_class="C"), dict(road_class="B", band=(0.05, 1.0))])
+def test_compiled_harmonic_coefficients_equal_numpys_bit_for_bit(monkeypatch, kwargs):
+    # the compiled loop calls the C library's cos and sin as numpy's complex exp does: a
+    # profile has the same samples whether numba has compiled it yet or is not installed
+    pytest.importorskip("numba")
+    from vbictl.profiles import _iso8608_numba, iso8608
+
+    _iso8608_numba.compile_spec()
+    monkeypatch.setattr(iso8608, "SYNTHESIS_BYTES", 1 << 16)  # several blocks
+    seeds = [0, 7, [3, 4, 2000], 2**40]
+
+    def made(compiled):
+        monkeypatch.setattr(iso8608, "_compiled_phases", lambda: compiled)
+        return iso8608._iso8608_profiles(40.0, 0.02, [np.random.default_rng(s) for s in seeds],
+                                         [None] * 4, **kwargs)
+
+    fast, slow = made(_iso8608_numba.phase_coefficients), made(None)
+    for a, b in zip(fast, slow):
+        np.testing.assert_array_equal(a.elevation, b.elevation)
+
+
 def test_profiles_scaled_together_equal_each_scaled_alone():
     from vbictl.profiles import iso8608, roughness
 

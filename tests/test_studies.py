@@ -66,6 +66,30 @@ def test_power_at_the_bridge_critical_spatial_frequency():
     assert np.isnan(float(short["critical_power"][0]))
 
 
+def test_power_at_of_many_rows_equals_each_spectrums_own():
+    # the study's look-up of a batch of Welch rows equals ProfileSpectrum.at of each row
+    # (log-log linear, 1e-12), at grid values, between them and at the ends; NaN outside
+    # the band, and, in a batch with a row holding zeros, that row's own positive values
+    from vbictl.profiles.spectral import ProfileSpectrum
+    from vbictl.studies import _power_at
+
+    rng = np.random.default_rng(5)
+    freq = np.linspace(0.0, 4.0, 41)
+    psd = np.exp(rng.normal(size=(3, 41)))
+    rows = np.array([0, 1, 1, 2, 0, 2, 1])
+    n = np.array([0.1, 0.1, 0.25, 1.7, 3.95, 4.0, 5.0])
+    for psds in (psd, np.where(np.arange(41) % 7 == 3, 0.0, psd) * [[1], [0], [1]]
+                 + [[0], [1], [0]] * psd):
+        got = _power_at((freq, psds), rows, n)
+        for g, r, q in zip(got, rows, n):
+            spectrum = ProfileSpectrum(n=freq, psd=psds[r])
+            if q > 4.0:
+                assert np.isnan(g)
+            else:
+                assert g == pytest.approx(float(spectrum.at(q)), rel=1e-12)
+    assert np.isnan(_power_at(None, rows, n)).all()
+
+
 def test_sweep_over_speed_iri_waviness_realisation_and_offset():
     grid = {"speed": [12.0, 20.0], "iri": [80.0, 160.0], "waviness": [2.0, 3.0],
             "realisation": [0, 1], "offset": [0.0, 3.0]}

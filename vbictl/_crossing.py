@@ -240,8 +240,8 @@ def _compiled_fill(backend):
         return None
     from . import _jit, _tables_numba
 
-    if backend == "auto" and not _jit.ready(_tables_numba.fill, _tables_numba.signature()):
-        _jit.compile_in_background(_tables_numba.SPEC)
+    if backend == "auto" and not _jit.ready_or_background(
+            _tables_numba.fill, _tables_numba.dummy_args(), _tables_numba.SPEC):
         return None
     return _tables_numba.fill
 

@@ -68,6 +68,16 @@ def ready(dispatcher, sig) -> bool:
     return sig in dispatcher.overloads
 
 
+def ready_or_background(dispatcher, args, spec: dict) -> bool:
+    """Whether ``dispatcher`` can run ``args`` without compiling (:func:`ready`); if not,
+    a background compiler of ``spec`` is started (:func:`compile_in_background`) so that a
+    later call finds it. For the small kernels whose callers have a numpy way meanwhile."""
+    if ready(dispatcher, signature(dispatcher, args)):
+        return True
+    compile_in_background(spec)
+    return False
+
+
 def _allowed() -> bool:
     if os.environ.get("VBICTL_BACKGROUND_COMPILE", "1").strip().lower() in ("0", "no", "false"):
         return False
@@ -220,8 +230,10 @@ def warmup(*, show_progress: bool | None = None) -> list[dict]:
     from tqdm.auto import tqdm
 
     from . import _engine_numba, _tables_numba
+    from .profiles import _iso8608_numba
 
-    specs = _engine_numba.common_specs() + _tables_numba.common_specs()
+    specs = (_engine_numba.common_specs() + _tables_numba.common_specs()
+             + _iso8608_numba.common_specs())
     rows = []
     for label, spec in tqdm(specs, desc="vbictl warmup", unit="kernel",
                             disable=None if show_progress is None else not show_progress):

@@ -44,23 +44,16 @@ def fill(elevations, k, frac, ratio, dx, columns, r, g):  # pragma: no cover - c
             g[p, columns[j]] = rise / dx * q
 
 
-def _dummy_args():
+def dummy_args():
     """Arguments of :func:`fill`'s one signature, the types ``member_tables`` passes: C
     arrays of float64 (``int64`` indices) and a float spacing."""
     e, i, x = np.zeros((1, 2)), np.zeros(1, dtype=np.int64), np.zeros(1)
     return e, i, x, x, 1.0, i, np.zeros((1, 1)), np.zeros((1, 1))
 
 
-def signature() -> tuple:
-    """numba's argument types of :func:`fill` (for :func:`vbictl._jit.ready`)."""
-    from ._jit import signature as of
-
-    return of(fill, _dummy_args())
-
-
 def compile_spec(spec: dict | None = None) -> None:
     """Compile :func:`fill` (or load it from numba's cache) for the tables' argument types."""
-    fill(*_dummy_args())
+    fill(*dummy_args())
 
 
 def common_specs() -> list[tuple[str, dict]]:

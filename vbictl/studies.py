@@ -54,7 +54,7 @@ from ._backend import resolve_backend
 from .bridges import STATIC_CONVENTIONS, SimplySupportedBeam
 from .metrics import AASHTO_IM, DAF_SENSES
 from .profiles import Profile
-from .profiles.spectral import _profile_psds
+from .profiles.spectral import _psd_rows
 from .simulate import START_CONVENTIONS, batch_crossings
 from .units import ft, inch, slinch
 from .vehicles import SprungMass
@@ -386,33 +386,48 @@ def _run_chunk(scenario, cells, options) -> dict:
                 .setdefault(id(profile), (profile, []))[1].append(i)
     for (_, _, _, lo, hi), distinct in ranges.items():
         values = _iri_values([p for p, _ in distinct.values()], start=lo, over=(lo, hi))
-        spectra = _crossed_spectra([p for p, _ in distinct.values()], lo, hi)
-        for (_, idx), value, spectrum in zip(distinct.values(), values, spectra):
+        rows = [i for _, idx in distinct.values() for i in idx]  # each cell's road: its row
+        which = np.repeat(np.arange(len(distinct)), [len(idx) for _, idx in distinct.values()])
+        for (_, idx), value in zip(distinct.values(), values):
             out["profile_iri"][idx] = value
-            out["critical_power"][idx] = _power_at(
-                spectrum, np.array([members[i][0].frequencies[0] / members[i][3] for i in idx]))
+        out["critical_power"][rows] = _power_at(
+            _crossed_psds([p for p, _ in distinct.values()], lo, hi), which,
+            np.array([members[i][0].frequencies[0] / members[i][3] for i in rows]))
     return out
 
 
-def _crossed_spectra(profiles, lo, hi) -> list:
-    """The Welch PSDs (default segments: a quarter of the road) of the roads from ``lo`` to
-    ``hi`` of profiles of one sample grid, in one call; None each if too short for one."""
+def _crossed_psds(profiles, lo, hi):
+    """``(n, psd)``: the Welch PSDs (default segments: a quarter of the road) of the roads
+    from ``lo`` to ``hi`` of profiles of one sample grid, one row each, in one call; None
+    if the roads are too short for one."""
     roads = [profile.slice(lo, hi) for profile in profiles]
-    return _profile_psds(roads) if len(roads[0]) >= 32 else [None] * len(roads)
+    return _psd_rows(roads)[:2] if len(roads[0]) >= 32 else None
 
 
-def _power_at(spectrum, n: np.ndarray) -> np.ndarray:
-    """The PSD at each of ``n`` (cycles/m), NaN outside the resolved band: as
-    :meth:`~vbictl.ProfileSpectrum.at`, its logarithms taken once for all of ``n`` (its
-    checks, per value, were most of a Monte Carlo sample's time in this metric)."""
+def _power_at(psds, rows, n: np.ndarray) -> np.ndarray:
+    """The PSD of row ``rows[i]`` of ``psds`` (:func:`_crossed_psds`) at ``n[i]`` (cycles/m),
+    NaN outside that row's resolved band: as :meth:`~vbictl.ProfileSpectrum.at` (linear
+    in log-log between values), the logarithms taken of the two values each query reads
+    (per spectrum, its checks and logarithms were most of a Monte Carlo sample's time in
+    this metric)."""
     power = np.full(n.shape, np.nan)
-    if spectrum is None:
+    if psds is None:
         return power
-    keep = (spectrum.n > 0) & (spectrum.psd > 0)
-    nk, pk = spectrum.n[keep], spectrum.psd[keep]
+    freq, psd = psds
+    positive = freq > 0
+    nk, pk = freq[positive], psd[:, positive]
+    if not np.all(pk > 0):  # a row with zeros keeps only its positive values: one by one
+        for i, (row, q) in enumerate(zip(pk[rows], n)):
+            keep = row > 0
+            if np.count_nonzero(keep) >= 2 and nk[keep][0] <= q <= nk[keep][-1]:
+                power[i] = np.exp(np.interp(np.log(q), np.log(nk[keep]), np.log(row[keep])))
+        return power
     inside = (nk[0] <= n) & (n <= nk[-1]) if nk.size >= 2 else np.zeros(n.shape, bool)
-    if inside.any():
-        power[inside] = np.exp(np.interp(np.log(n[inside]), np.log(nk), np.log(pk)))
+    rows, q = np.asarray(rows)[inside], np.log(n[inside])
+    ln = np.log(nk)
+    j = np.clip(np.searchsorted(ln, q, side="right") - 1, 0, nk.size - 2)
+    lo, hi = np.log(pk[rows, j]), np.log(pk[rows, j + 1])
+    power[inside] = np.exp(lo + (hi - lo) / (ln[j + 1] - ln[j]) * (q - ln[j]))
     return power
 
 

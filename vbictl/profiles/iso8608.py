@@ -247,18 +247,37 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
     block = max(1, min(len(rngs), SYNTHESIS_BYTES // (16 * size)))
     coef = np.zeros((block, size), dtype=complex)
     phases = np.empty((block, draw))
+    compiled = _compiled_phases()
     for b0 in range(0, len(rngs), block):
         group = rngs[b0:b0 + block]
         g = len(group)
         for row, rng in zip(phases, group):
             row[:] = rng.uniform(0.0, 2 * np.pi, size=draw)
-        coef[:g, inner] = scaled * np.exp(1j * phases[:g, inner])
+        if compiled is not None:  # the same bits, 2x faster
+            compiled(phases[:g], inner, scaled, coef.view(float))
+        else:
+            coef[:g, inner] = scaled * np.exp(1j * phases[:g, inner])
         if nyquist != 0:
             # The Nyquist harmonic cos(pi j + phi) = cos(phi) (-1)^j: give it its power with
             # a real coefficient so that the variance stays the band integral.
             coef[:g, -1] = np.where(phases[:g, -1] < np.pi, nyquist, -nyquist)
         out[b0:b0 + g] = fft.irfft(coef[:g], n=m, axis=-1)[:, :n_samples]
     return out
+
+
+def _compiled_phases():
+    """:func:`vbictl.profiles._iso8608_numba.phase_coefficients` once it is compiled (else it
+    starts compiling in the background), or None: numpy forms the coefficients."""
+    from .._backend import numba_available
+
+    if not numba_available():
+        return None
+    from .. import _jit
+    from . import _iso8608_numba as kernels
+
+    if _jit.ready_or_background(kernels.phase_coefficients, kernels.dummy_args(), kernels.SPEC):
+        return kernels.phase_coefficients
+    return None
 
 
 def _resolve_gd0(road_class, gd0, which) -> float:
@@ -365,8 +384,10 @@ def _iso8608_profiles(length, dx, seeds, names, *, road_class=None, gd0=None,
         raise ValueError(f"length must be at least dx = {dx:g} m, got {length:g}")
     rows = _realisations(n_samples, dx, gd, waviness, (lo, hi), n0, rngs, draw_all=draw_all)
     default = f"ISO 8608 Gd(n0)={gd:.3g} w={waviness:g}"
-    return [Profile(z, dx=dx, start=start, name=default if name is None else name,
-                    metadata={"gd0": gd, "waviness": waviness, "band": (lo, hi), "n0": n0,
+    start = check.real("start", start)
+    # the rows of one synthesis, finite by construction (the profiles share its storage)
+    return [Profile._trusted(z, dx, start, default if name is None else name,
+                             {"gd0": gd, "waviness": waviness, "band": (lo, hi), "n0": n0,
                               "road_class": road_class})
             for z, name in zip(rows, names, strict=True)]
 
@@ -521,8 +542,10 @@ def fit_iso8608(profile: Profile, *, band: tuple[float, float] | None = None,
 
 
 def _scaled(profile: Profile, factor: float, **meta) -> Profile:
-    return Profile(profile.elevation * factor, dx=profile.dx, start=profile.start,
-                   name=profile.name, metadata={**profile.metadata, **meta})
+    if not np.isfinite(factor):  # a finite profile times a finite factor stays finite
+        raise ValueError(f"cannot scale profile {profile.name or ''} by {factor!r}")
+    return Profile._trusted(profile.elevation * factor, profile.dx, profile.start,
+                            profile.name, {**profile.metadata, **meta})
 
 
 def scale_to_iri(profile: Profile, target: float, *, over: tuple[float, float | None] | None = None,

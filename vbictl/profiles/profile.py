@@ -120,6 +120,19 @@ class Profile:
             raise TypeError(f"metadata must be a dict, got {type(metadata).__name__}")
         self.metadata = dict(metadata or {})
 
+    @classmethod
+    def _trusted(cls, elevation: np.ndarray, dx: float, start: float, name: str | None,
+                 metadata: dict) -> Profile:
+        """A profile of samples vbictl made itself and gives away: a new 1-D float array of
+        finite values, at least two, and a checked ``dx`` and ``start`` -- kept as they are,
+        not checked and copied again (a Monte Carlo makes three profiles a sample, and
+        their checks were a tenth of its time outside the engine)."""
+        profile = cls.__new__(cls)
+        elevation.setflags(write=False)
+        profile.elevation, profile.dx, profile.start = elevation, dx, start
+        profile.name, profile.metadata = name, metadata
+        return profile
+
     def _replace(self, elevation=None, dx=None, start=None, **metadata) -> Profile:
         """A new profile with some fields changed; name and metadata carried over."""
         meta = dict(self.metadata)
@@ -281,7 +294,8 @@ class Profile:
         (0.5, [1.0, 2.0, 3.0])
         """
         i0, i1 = self._index_range(start, stop)
-        return self._replace(self.elevation[i0:i1 + 1].copy(), start=self.start + i0 * self.dx)
+        return Profile._trusted(self.elevation[i0:i1 + 1].copy(), self.dx,
+                                self.start + i0 * self.dx, self.name, dict(self.metadata))
 
     def resample(self, dx: float, method: str = "linear") -> Profile:
         """Interpolate onto a new spacing ``dx`` (m), from :attr:`start` to at most :attr:`end`.

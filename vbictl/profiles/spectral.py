@@ -169,14 +169,22 @@ def profile_psd(profile: Profile, *, quantity: str = "elevation",
                          overlap=overlap, window=window, detrend=detrend)[0]
 
 
-def _profile_psds(profiles, *, quantity="elevation", segment_length=None, overlap=0.5,
-                  window="hann", detrend="linear") -> list[ProfileSpectrum]:
+def _profile_psds(profiles, **options) -> list[ProfileSpectrum]:
     """:func:`profile_psd` of profiles of one length and spacing, in one Welch call.
 
     A study's many realisations of one road share their segments, so one 2-D call replaces
     a per-profile loop (5x faster for a few hundred); each row equals its own 1-D call to
     rounding (3e-16 relative, FFTs of a batch).
     """
+    n, pxx, quantity, metadata = _psd_rows(profiles, **options)
+    return [ProfileSpectrum(n=n, psd=row, quantity=quantity, name=p.name,
+                            metadata=dict(metadata)) for p, row in zip(profiles, pxx)]
+
+
+def _psd_rows(profiles, *, quantity="elevation", segment_length=None, overlap=0.5,
+              window="hann", detrend="linear"):
+    """``(n, psd, quantity, metadata)`` of :func:`_profile_psds`: the frequencies, one row
+    of density per profile, and what each spectrum's fields hold besides."""
     for profile in profiles:
         if not isinstance(profile, Profile):
             raise TypeError(f"profile must be a vbictl Profile, got {type(profile).__name__}")
@@ -205,9 +213,12 @@ def _profile_psds(profiles, *, quantity="elevation", segment_length=None, overla
     power = _WEIGHT_POWER[quantity]
     if power:
         pxx = pxx * (2 * np.pi * n) ** power
-    metadata = {"segment_length": nperseg * first.dx, "window": window, "detrend": detrend}
-    return [ProfileSpectrum(n=n, psd=row, quantity=quantity, name=p.name,
-                            metadata=dict(metadata)) for p, row in zip(profiles, pxx)]
+    return n, pxx, quantity, {"segment_length": nperseg * first.dx, "window": window,
+                              "detrend": detrend}
+
+
+#: Bytes of segments :func:`_welch` detrends, windows and transforms in one block of rows.
+WELCH_BLOCK_BYTES = 1 << 20
 
 
 def _welch(z, dx, nperseg, noverlap, window, detrend):
@@ -222,16 +233,25 @@ def _welch(z, dx, nperseg, noverlap, window, detrend):
     """
     step = nperseg - noverlap
     n_seg = 1 + (z.shape[-1] - nperseg) // step
-    seg = np.lib.stride_tricks.sliding_window_view(z, nperseg, axis=-1)[..., ::step, :]
-    seg = seg[..., :n_seg, :] - seg.mean(axis=-1, keepdims=True)
-    if detrend == "linear":  # the least-squares line: t is orthogonal to the constant
-        t = np.arange(nperseg) - 0.5 * (nperseg - 1)
-        seg -= ((seg @ t) / (t @ t))[..., None] * t
+    t = np.arange(nperseg) - 0.5 * (nperseg - 1)
     win = signal.get_window(window, nperseg)
-    spectrum = np.fft.rfft(seg * win, axis=-1)
-    pxx = (spectrum.real ** 2 + spectrum.imag ** 2).mean(axis=-2) * (dx / (win @ win))
-    pxx[..., 1:(nperseg + 1) // 2] *= 2.0  # one-sided: all but zero and Nyquist
-    return np.fft.rfftfreq(nperseg, dx), pxx
+    rows = z.reshape(-1, z.shape[-1])
+    pxx = np.empty((rows.shape[0], nperseg // 2 + 1))
+    # rows in blocks whose segments (and their windowed copies) stay in the cache: the
+    # whole batch's, 20 MB each for 512 roads of 2,880 samples, made each pass a trip to
+    # memory (~2x slower); every row's arithmetic is the same in any block
+    block = max(1, WELCH_BLOCK_BYTES // (8 * n_seg * nperseg))
+    for b0 in range(0, rows.shape[0], block):
+        part = rows[b0:b0 + block]
+        seg = np.lib.stride_tricks.sliding_window_view(part, nperseg, axis=-1)[:, ::step, :]
+        seg = seg[:, :n_seg, :] - seg[:, :n_seg, :].mean(axis=-1, keepdims=True)
+        if detrend == "linear":  # the least-squares line: t is orthogonal to the constant
+            seg -= ((seg @ t) / (t @ t))[..., None] * t
+        spectrum = np.fft.rfft(seg * win, axis=-1)
+        pxx[b0:b0 + block] = (spectrum.real ** 2 + spectrum.imag ** 2).mean(axis=-2)
+    pxx *= dx / (win @ win)
+    pxx[:, 1:(nperseg + 1) // 2] *= 2.0  # one-sided: all but zero and Nyquist
+    return np.fft.rfftfreq(nperseg, dx), pxx.reshape(z.shape[:-1] + pxx.shape[-1:])
 
 
 def octave_bands(spectrum: ProfileSpectrum, fraction: float = 1.0,
