@@ -669,3 +669,25 @@ def test_a_given_dt_is_checked_against_the_exact_highest_frequency():
         vb.batch_crossings(bridge, vehicles, None, 20.0, dt=1.01 * limit)
     res = vb.batch_crossings(bridge, vehicles, None, 20.0, dt=0.99 * limit, backend="numpy")
     assert np.all(np.isfinite(res["max_displacement"]))
+
+
+def test_batch_members_sharing_models_equal_each_alone():
+    # a batch makes each distinct model's matrices and each distinct named start once and
+    # indexes them per member: members that share a vehicle, road and speed on different
+    # bridges (the equilibrium start depends on the bridge) equal their own batches of one
+    # (the vehicle starts on the span, where the equilibrium deflects each bridge its own
+    # way; one speed and dt: the same grid; kernels of other batch sizes agree to rounding)
+    stiff = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4, damping_ratio=0.02)
+    soft = vb.SimplySupportedBeam.from_frequency(20.0, 2.5, mass=6e4, damping_ratio=0.02)
+    car = vb.SprungMass.from_frequency(9e3, 3.0, 0.1)
+    road = vb.iso8608_profile(40.0, 0.1, road_class="C", seed=4)
+    bridges = [stiff, soft, stiff, soft]
+    for start in ("equilibrium", "slope"):
+        together = vb.batch_crossings(bridges, car, road, 15.0, bridge_start=-5.0, dt=2e-3,
+                                      start=start)
+        for i, b in enumerate(bridges):
+            alone = vb.batch_crossings(b, car, road, 15.0, bridge_start=-5.0, dt=2e-3,
+                                       start=start)
+            np.testing.assert_allclose(together["final_state"][i], alone["final_state"][0],
+                                       rtol=1e-12, atol=1e-15)
+            assert together["daf"][i] == pytest.approx(alone["daf"][0], rel=1e-12)

@@ -437,23 +437,30 @@ def check_shared_geometry(bridges, vehicles, n_states):
     ref_shape = ref_b.mode_shapes(probe)
     # Sine and lumped shapes follow from the length and mode count alone.
     by_length = isinstance(ref_b, (SimplySupportedBeam, LumpedBridge))
+    seen = {id(ref_b)}
     for i, b in enumerate(bridges[1:], 1):
-        if b is ref_b:
+        if id(b) in seen:  # checked at its first member
             continue
+        seen.add(id(b))
         if (type(b) is not type(ref_b) or b.n_modes != ref_b.n_modes
                 or abs(b.length - ref_b.length) > 1e-9 * ref_b.length
                 or (not by_length and not np.allclose(b.mode_shapes(probe), ref_shape))):
             raise ValueError(f"bridges[{i}] differs in type, length or mode shapes from "
                              "bridges[0]; a batch shares its geometry (run separate batches)")
-    # one vectorised comparison of the axle layouts (this runs for every member)
+    # one vectorised comparison of the axle layouts of the distinct vehicles (a study's
+    # members share vehicle objects), each named by the first member that has it
+    first: dict = {}
+    for i, (v, n) in enumerate(zip(vehicles, n_states, strict=True)):
+        first.setdefault(id(v), (i, v, n))
+    members, distinct, sizes = zip(*first.values())
     ref_type, ref_n, ref_na = type(ref_v), n_states[0], ref_v.n_axles
     same = [type(v) is ref_type and n == ref_n and v.n_axles == ref_na
-            for v, n in zip(vehicles, n_states, strict=True)]
+            for v, n in zip(distinct, sizes)]
     if all(same):
-        offsets = np.array([v.axle_offsets for v in vehicles], dtype=float)
-        ratios = np.array([v.axle_speed_ratios for v in vehicles], dtype=float)
+        offsets = np.array([v.axle_offsets for v in distinct], dtype=float)
+        ratios = np.array([v.axle_speed_ratios for v in distinct], dtype=float)
         same = (np.all(offsets == offsets[0], axis=1) & np.all(ratios == ratios[0], axis=1))
     if not np.all(same):
-        i = int(np.argmin(same))
+        i = members[int(np.argmin(same))]
         raise ValueError(f"vehicles[{i}] differs in type or axle layout from vehicles[0]; "
                          "a batch shares its geometry (run separate batches)")

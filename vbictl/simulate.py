@@ -947,20 +947,26 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     vehicle_list = vehicles if isinstance(vehicles, (list, tuple)) else [vehicles] * B
     profile_list = (profiles if isinstance(profiles, (list, tuple)) else [profiles] * B)
     profile_list = [as_profile(p) for p in profile_list]
-    for b, v in zip(bridge_list, vehicle_list):
+    # A study's members share model objects (one bridge or vehicle per distinct value):
+    # each model's checks, matrices and blocks are made once and indexed per member --
+    # per member they were a third of a sweep's time outside the engine.
+    for b, v in {(id(b), id(v)): (b, v) for b, v in zip(bridge_list, vehicle_list)}.values():
         check_models(b, v)
     ref_b, ref_v = bridge_list[0], vehicle_list[0]
-    lms = [v.linear_model() for v in vehicle_list]
+    b_index, b_distinct = _distinct(bridge_list)
+    v_index, v_distinct = _distinct(vehicle_list)
+    lm_distinct = [v.linear_model() for v in v_distinct]
+    lms = [lm_distinct[i] for i in v_index]
     check_shared_geometry(bridge_list, vehicle_list, [lm.A.shape[0] for lm in lms])
     bridge_start = check.real("bridge_start", bridge_start)
     if isinstance(until, str) and until != "exit":
         raise ValueError("batch_crossings: until must be 'exit' or a station (m)")
     x_end = travel_end(ref_b, ref_v, 1.0, bridge_start, None, until, None)
-    blocks = [_engine.vehicle_block(lm) for lm in lms]
-    M = np.stack([b.modal_mass for b in bridge_list])
-    C = np.stack([b.modal_damping for b in bridge_list])
-    K = np.stack([b.modal_stiffness for b in bridge_list])
-    V = np.stack([blk[0] for blk in blocks])
+    blocks = [_engine.vehicle_block(lm) for lm in lm_distinct]
+    M = np.stack([b.modal_mass for b in b_distinct])[b_index]
+    C = np.stack([b.modal_damping for b in b_distinct])[b_index]
+    K = np.stack([b.modal_stiffness for b in b_distinct])[b_index]
+    V = np.stack([blk[0] for blk in blocks])[v_index]
     # The shared position step serves the member that needs the finest one: its
     # default step, or the user's dt, checked against the highest frequency of all.
     freqs = _highest_frequencies(ref_b, axle_layout(ref_v), M, C, K, V, speeds, dt)
@@ -991,13 +997,26 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
         how = [how] * B
     elif how.shape[0] != B:
         raise ValueError(f"start needs {B} rows (one per member), got {how.shape[0]}")
-    W = np.stack([lm.static_load for lm in lms])
-    y0 = np.stack([
-        contact.state(v, lm.A.shape[0], *(t[0] for t in road0[id(p)]), s_, row, h,
-                      b.modal_stiffness, lm.static_load)
-        for b, v, lm, p, s_, row, h in zip(bridge_list, vehicle_list, lms, profile_list, speeds,
-                                           rows, how, strict=True)])
-    accel = np.stack([blk[1] for blk in blocks])
+    W = np.stack([lm.static_load for lm in lm_distinct])[v_index]
+    # A named start is one state per distinct vehicle, road, speed (and bridge, for
+    # "equilibrium"): a sweep's grid repeats each many times, so each is made once.
+    starts: dict = {}
+
+    def start_state(b, v, lm, p, s_, row, h):
+        named = row is None and isinstance(h, str)
+        key = (id(v), id(p), float(s_), h, id(b) if h == "equilibrium" else None) \
+            if named else None
+        if key in starts:
+            return starts[key]
+        y = contact.state(v, lm.A.shape[0], *(t[0] for t in road0[id(p)]), s_, row, h,
+                          b.modal_stiffness, lm.static_load)
+        if named:
+            starts[key] = y
+        return y
+
+    y0 = np.stack([start_state(*member) for member in zip(
+        bridge_list, vehicle_list, lms, profile_list, speeds, rows, how, strict=True)])
+    accel = np.stack([blk[1] for blk in blocks])[v_index]
     mask = _window_mask(x - bridge_start, window, ref_b.length)
     if not mask.any():  # as CrossingResponse.daf: a DAF over no time point is undefined
         raise ValueError(f"window {window!r} contains no time point of these crossings")
@@ -1053,6 +1072,14 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
         warnings.warn(f"wheel lift-off in {int(result['lift_off'].sum())} of {B} crossings "
                       "(see the 'lift_off' entry)", LiftOffWarning, stacklevel=2)
     return result
+
+
+def _distinct(models) -> tuple[np.ndarray, list]:
+    """``(index, distinct)``: the distinct objects of ``models`` (by identity, in order of
+    first appearance) and each member's index into them."""
+    first: dict = {}
+    index = np.array([first.setdefault(id(m), len(first)) for m in models], dtype=np.intp)
+    return index, list({id(m): m for m in models}.values())
 
 
 # --------------------------------------------------------------------------- the notes' scheme

@@ -43,6 +43,7 @@ import json
 import math
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
+from types import SimpleNamespace
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
@@ -202,12 +203,20 @@ class Scenario:
         if unknown:
             raise ValueError(f"unknown scenario parameter(s) {sorted(unknown)}; "
                              f"known: {', '.join(self.parameters())}")
-        ps = [replace(self, **params) if params else self for params in cells]
+        # each cell's values as attributes (what a replaced scenario would hold: the class
+        # checks nothing on construction), without building a frozen dataclass per cell
+        # (a tenth of a sweep's time outside the engine)
+        base = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
+        ps = [SimpleNamespace(**{**base, **params}) if params else self for params in cells]
+        # the scenario's own values once, a cell's where it sets them
+        for values in [base, *(params for params in cells if params)]:
+            for key in ("n_modes", "realisation", "seed"):  # counts: 1.7 modes is an error
+                if key in values:
+                    _whole(key, values[key])
+            if "start" in values:
+                check.choice("start", values["start"], START_CONVENTIONS)
         members = []
         for p in ps:
-            for key in ("n_modes", "realisation", "seed"):  # counts: 1.7 modes is an error
-                _whole(key, getattr(p, key))
-            check.choice("start", p.start, START_CONVENTIONS)
             members.append([_bridge(float(p.span), float(p.bridge_frequency),
                                     float(p.bridge_mass), float(p.bridge_damping),
                                     int(p.n_modes)),
