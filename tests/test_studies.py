@@ -241,6 +241,24 @@ def test_generated_profiles_are_cached_within_bounds():
     assert s.build(realisation=0)[2] is again  # and now cached
 
 
+def test_a_realisation_shared_by_cells_is_generated_once(monkeypatch):
+    # cells of a sweep share a realisation: one synthesis for the whole sweep, whatever
+    # its chunks (each chunk's cells once took the cached road out and made it again)
+    s = Scenario(span=20.0, approach=8.0, iri=100.0, profile_dx=0.5)
+    made = []
+    generate = Scenario._generate
+
+    def spy(self, ps, keys):
+        made.extend(keys)
+        return generate(self, ps, keys)
+
+    monkeypatch.setattr(Scenario, "_generate", spy)
+    ds = sweep({"speed": np.linspace(10.0, 20.0, 12), "realisation": [0, 1]}, s, dt=DT,
+               chunk_size=8)
+    assert len(made) == 2 and len(set(made)) == 2
+    assert ds["daf"].shape == (12, 2) and np.isfinite(ds["daf"]).all()
+
+
 def test_generated_profile_is_the_seeded_iso8608_profile_scaled_to_the_iri():
     # the realisations of a chunk are synthesised together; each stays the public
     # generator's profile for its seed sequence, sample for sample

@@ -231,31 +231,21 @@ class Scenario:
         """The profiles of some parameter sets (replaced scenarios), those not cached
         generated together (:meth:`_generate`)."""
         keys = [self._key(p) for p in ps]
-        bases = {}
-        missing = {}
-        for p, key in zip(ps, keys):
-            if key is None:
-                continue
-            base = self._cache.pop(key, None)
-            if base is None:
-                missing.setdefault(key, p)
-            else:
-                bases[key] = base
+        # each distinct key once (cells of a sweep share a realisation: the first found it
+        # in the cache and took it out, and every other cell generated it again)
+        last_use = {key: i for i, key in enumerate(keys) if key is not None}
+        bases = {key: self._cache.pop(key, None) for key in last_use}
+        missing = {key: ps[i] for key, i in last_use.items() if bases[key] is None}
         bases.update(self._generate(list(missing.values()), list(missing)))
-        out = []
-        for p, key in zip(ps, keys):
-            if key is None:
-                out.append(p.profile)
-                continue
-            base = bases[key]
-            # most recently used last; a Monte Carlo draws a new realisation per sample, so
-            # the cache is bounded (it held every profile: 24 KB a sample, 3 GB at 10^5)
-            self._cache.pop(key, None)
-            self._cache[key] = base
-            while len(self._cache) > PROFILE_CACHE:
-                self._cache.pop(next(iter(self._cache)))
-            out.append(base.shift(-check.nonnegative("offset", p.offset)) if p.offset else base)
-        return out
+        # most recently used last; a Monte Carlo draws a new realisation per sample, so the
+        # cache is bounded (it held every profile: 24 KB a sample, 3 GB at 10^5)
+        for key in sorted(last_use, key=last_use.get):
+            self._cache[key] = bases[key]
+        while len(self._cache) > PROFILE_CACHE:
+            self._cache.pop(next(iter(self._cache)))
+        return [p.profile if key is None
+                else bases[key].shift(-check.nonnegative("offset", p.offset)) if p.offset
+                else bases[key] for p, key in zip(ps, keys)]
 
     def _key(self, p):
         """Everything a generated profile depends on (its length changes its spectrum lines,
@@ -399,9 +389,11 @@ def _run_chunk(scenario, cells, options) -> dict:
         which = np.repeat(np.arange(len(distinct)), [len(idx) for _, idx in distinct.values()])
         for (_, idx), value in zip(distinct.values(), values):
             out["profile_iri"][idx] = value
+        f1 = {id(b): b for b, *_ in members}  # per bridge, not per cell
+        f1 = {key: b.frequencies[0] for key, b in f1.items()}
         out["critical_power"][rows] = _power_at(
             _crossed_psds([p for p, _ in distinct.values()], lo, hi), which,
-            np.array([members[i][0].frequencies[0] / members[i][3] for i in rows]))
+            np.array([f1[id(members[i][0])] / members[i][3] for i in rows]))
     return out
 
 
