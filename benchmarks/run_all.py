@@ -539,9 +539,10 @@ def bench_studies(quick):
 
     _engine.run = spy
     try:
-        _, c_mc, _ = timed(lambda: studies.monte_carlo(n, scenario, seed=1), repeat=1)
+        studies.monte_carlo(n, scenario, seed=1)  # the engine's problems, to rerun alone
     finally:
         _engine.run = original
+    _, c_mc, _ = timed(lambda: studies.monte_carlo(n, scenario, seed=1), repeat=2)
     _, c_eng, _ = timed(lambda: [original(p, **kw) for p, kw in problems], repeat=2)
     # the floor of the per-seed contract (each sample is iso8608_profile of its own seed
     # sequence): the engine plus the synthesis of the realisations, phases and inverse FFTs
@@ -555,12 +556,37 @@ def bench_studies(quick):
 
     _, c_syn, _ = timed(synthesis, repeat=2)
     steps = problems[0][0].h.size
-    return [row(name=f"studies: monte_carlo {n} x {steps} steps, a profile each",
+    rows = [row(name=f"studies: monte_carlo {n} x {steps} steps, a profile each",
                 baseline=f"engine alone {n / c_eng:.0f}/s", vbictl=f"{n / c_mc:.0f}/s",
                 ratio=c_eng / c_mc,
                 accuracy=f"end to end, CPU; engine + synthesis {n / (c_eng + c_syn):.0f}/s "
                          f"({(c_eng + c_syn) / c_mc:.2f}x)",
                 target="within 1.3x of the engine", met=c_mc <= 1.3 * c_eng)]
+    # a sweep: bridge frequency x vehicle mass x speed on one realisation of the road
+    side = 8 if quick else 16
+    grid = {"bridge_frequency": np.linspace(2.0, 6.0, side),
+            "vehicle_mass": np.linspace(5e3, 4e4, side), "speed": np.linspace(12.0, 30.0, 8)}
+    cells = side * side * 8
+    studies.sweep({k: v[:2] for k, v in grid.items()}, scenario, show_progress=False)
+    problems.clear()
+    _engine.run = spy
+    try:
+        studies.sweep(grid, scenario, show_progress=False)
+    finally:
+        _engine.run = original
+    # alternated, the minimum of each: the two share the machine's moments
+    c_sw, c_eng = [], []
+    for _ in range(3):
+        c_sw.append(timed(lambda: studies.sweep(grid, scenario, show_progress=False),
+                          repeat=1)[1])
+        c_eng.append(timed(lambda: [original(p, **kw) for p, kw in problems], repeat=1)[1])
+    c_sw, c_eng = min(c_sw), min(c_eng)
+    rows.append(row(name=f"studies: sweep of {cells} cells x {problems[0][0].h.size} steps, "
+                         "one road",
+                    baseline=f"engine alone {cells / c_eng:.0f}/s", vbictl=f"{cells / c_sw:.0f}/s",
+                    ratio=c_eng / c_sw, accuracy=f"end to end, CPU ({c_sw / c_eng:.2f}x)",
+                    target="within 1.3x of the engine", met=c_sw <= 1.3 * c_eng))
+    return rows
 
 
 def memory_child(total, chunk, steps):
