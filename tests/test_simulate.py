@@ -680,7 +680,7 @@ def test_batch_members_sharing_models_equal_each_alone():
     stiff = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4, damping_ratio=0.02)
     soft = vb.SimplySupportedBeam.from_frequency(20.0, 2.5, mass=6e4, damping_ratio=0.02)
     car = vb.SprungMass.from_frequency(9e3, 3.0, 0.1)
-    road = vb.iso8608_profile(40.0, 0.1, road_class="C", seed=4)
+    road = vb.iso8608_profile(40.0, 0.1, road_class="A", seed=4)
     bridges = [stiff, soft, stiff, soft]
     for start in ("equilibrium", "slope"):
         together = vb.batch_crossings(bridges, car, road, 15.0, bridge_start=-5.0, dt=2e-3,
