@@ -691,3 +691,45 @@ def test_batch_members_sharing_models_equal_each_alone():
             np.testing.assert_allclose(together["final_state"][i], alone["final_state"][0],
                                        rtol=1e-12, atol=1e-15)
             assert together["daf"][i] == pytest.approx(alone["daf"][0], rel=1e-12)
+
+
+@pytest.mark.parametrize("n_modes", [1, 6])
+def test_default_step_solves_few_members_and_equals_solving_all(monkeypatch, n_modes):
+    # dt=None: the batch's step is the smallest speed / (50 f) of its members; members
+    # whose frequency bound puts their step above one solved exactly are not solved. The
+    # step is the one of solving every member, to the bit (sprung masses and trucks,
+    # light to heavy, on stiff to soft bridges, slow to fast)
+    from vbictl import _engine
+    from vbictl.simulate import _default_step, _dt_from_frequency, _highest_frequencies
+
+    rng = np.random.default_rng(3)
+    B = 300
+    bridges = [vb.SimplySupportedBeam.from_frequency(25.0, f, mass=m, damping_ratio=0.02,
+                                                     n_modes=n_modes)
+               for f, m in zip(rng.uniform(1.5, 8.0, B), rng.uniform(2e4, 2e5, B))]
+    M = np.stack([b.modal_mass for b in bridges])
+    C = np.stack([b.modal_damping for b in bridges])
+    K = np.stack([b.modal_stiffness for b in bridges])
+    speeds = rng.uniform(8.0, 35.0, B)
+    for vehicles in ([vb.SprungMass.from_frequency(m, f, 0.1) for m, f in
+                      zip(rng.uniform(2e3, 6e4, B), rng.uniform(1.0, 12.0, B))],
+                     [vb.examples.notes_test_truck()] * B):
+        V = np.stack([_engine.vehicle_block(v.linear_model())[0] for v in vehicles])
+        axles = vb._crossing.axle_layout(vehicles[0])
+        want = float(np.min(speeds * _dt_from_frequency(
+            _highest_frequencies(bridges[0], axles, M, C, K, V, speeds), None)))
+        solved = []
+        eigvals = np.linalg.eigvals
+
+        def counting(A):
+            solved.append(A.shape[0])
+            return eigvals(A)
+
+        monkeypatch.setattr(np.linalg, "eigvals", counting)
+        got = _default_step(bridges[0], axles, M, C, K, V, speeds)
+        monkeypatch.setattr(np.linalg, "eigvals", eigvals)
+        assert got == want
+        # eigen-solves (two a member: off the span and at midspan) of a few members, not
+        # all 300 (measured: 1 and then 2-3 of the sprung masses, 1 and then 49 of the
+        # trucks, whose own highest frequency the bound overstates most)
+        assert sum(n for n in solved if n != B) < 2 * B // 4, solved

@@ -154,14 +154,16 @@ def _highest_frequency(bridge, vehicle, speed) -> float:
                                       block[None], np.array([speed]))[0])
 
 
-def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds, dt=None) -> np.ndarray:
+def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds, dt=None, *,
+                         bound=False) -> np.ndarray:
     """:func:`_highest_frequency` of every member of a batch sharing ``bridge``'s geometry.
 
     With a given ``dt``, what matters is only whether it is fine enough: an upper bound of
     each frequency (:func:`_spectral_radius_bound`) that accepts it stands in for the
     eigen-solves, which took 1.1 ms a member of a 30-mode deck (70 % of such a batch's
     time outside the engine). Where the bound does not accept it, every member is solved
-    exactly, so the refusal names the true frequency.
+    exactly, so the refusal names the true frequency. ``bound=True``: the bound itself,
+    for every member (:func:`_default_step`).
     """
     fmax = np.max(np.sqrt(K / M), axis=1) / (2 * np.pi)
     nx = 2 * M.shape[1] + blocks.shape[-2] - axles[0].size
@@ -187,22 +189,47 @@ def _highest_frequencies(bridge, axles, M, C, K, blocks, speeds, dt=None) -> np.
         return [_engine.system_matrix(M[members], C[members], K[members], blocks[members],
                                       speeds[members], phi, dphi) for phi, dphi in coupled]
 
-    if dt is not None:
+    if dt is not None or bound:
         # the bound's matrices in blocks of members that stay in the cache: the whole
         # batch's at once (30 MB a position for 1,000 members of a 30-mode deck) ran 2x slower
-        bound = radius.copy()
+        upper = radius.copy()
         for b0 in range(0, M.shape[0] if coupled else 0, BOUND_BLOCK):
             members = slice(b0, b0 + BOUND_BLOCK)
-            bound[members] = np.max([bound[members]]
+            upper[members] = np.max([upper[members]]
                                     + [_spectral_radius_bound(A) for A in systems(members)],
                                     axis=0)
-        bound = np.maximum(fmax, bound / (2 * np.pi))
-        if check.positive("dt", dt) <= 1.0 / (STEPS_PER_PERIOD_MIN * float(bound.max())):
-            return bound
+        upper = np.maximum(fmax, upper / (2 * np.pi))
+        if bound or check.positive("dt", dt) <= 1.0 / (STEPS_PER_PERIOD_MIN
+                                                       * float(upper.max())):
+            return upper
     fmax = np.maximum(fmax, radius / (2 * np.pi))
     for A in systems(slice(None)):
         fmax = np.maximum(fmax, np.max(np.abs(np.linalg.eigvals(A)), axis=-1) / (2 * np.pi))
     return fmax
+
+
+def _default_step(bridge, axles, M, C, K, blocks, speeds) -> float:
+    """The batch's position step for ``dt=None``: the smallest ``speed / (50 f)`` over the
+    members, ``f`` each one's :func:`_highest_frequencies` -- eigen-solving only the
+    members that can hold the minimum.
+
+    Each member's frequency bound (an upper bound, widened by 1e-9 against the rounding
+    of the eigen-solves) gives a lower bound of its step; a member whose lower bound is
+    above a step already solved exactly cannot be the smallest. The bound is within ~10 %
+    of the frequency, so a sweep solves the few members near the smallest step, not all
+    (their solves were a sixth of a sweep's time outside the engine). The same step, to
+    the bit, as solving every member (``tests/test_simulate.py``).
+    """
+    def steps(members):
+        exact = _highest_frequencies(bridge, axles, M[members], C[members], K[members],
+                                     blocks[members], speeds[members])
+        return speeds[members] * _dt_from_frequency(exact, None)
+
+    upper = _highest_frequencies(bridge, axles, M, C, K, blocks, speeds, bound=True)
+    lower = speeds * _dt_from_frequency(upper * (1 + 1e-9), None)
+    best = float(steps([int(np.argmin(lower))])[0])
+    maybe = np.flatnonzero(lower < best)
+    return min(best, float(np.min(steps(maybe)))) if maybe.size else best
 
 
 def _uncoupled_radius(M, C, K, vehicle_A) -> np.ndarray:
@@ -969,10 +996,10 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     V = np.stack([blk[0] for blk in blocks])[v_index]
     # The shared position step serves the member that needs the finest one: its
     # default step, or the user's dt, checked against the highest frequency of all.
-    freqs = _highest_frequencies(ref_b, axle_layout(ref_v), M, C, K, V, speeds, dt)
     if dt is None:
-        h_max = float(np.min(speeds * _dt_from_frequency(freqs, None)))
+        h_max = _default_step(ref_b, axle_layout(ref_v), M, C, K, V, speeds)
     else:
+        freqs = _highest_frequencies(ref_b, axle_layout(ref_v), M, C, K, V, speeds, dt)
         h_max = float(speeds.min() * _dt_from_frequency(float(freqs.max()), dt))
     shared_profile = all(p is profile_list[0] for p in profile_list)
     distinct = list({id(p): p for p in profile_list}.values())
