@@ -1,6 +1,6 @@
 """Sweeps and Monte Carlo: every cell equals a direct crossing, dask and resume are exact."""
 
-from dataclasses import replace
+from dataclasses import fields, replace
 
 import numpy as np
 import pytest
@@ -257,6 +257,27 @@ def test_a_realisation_shared_by_cells_is_generated_once(monkeypatch):
                chunk_size=8)
     assert len(made) == 2 and len(set(made)) == 2
     assert ds["daf"].shape == (12, 2) and np.isfinite(ds["daf"]).all()
+
+
+def test_the_road_depends_on_the_road_parameters_only():
+    # cells that set none of ROAD_PARAMETERS take the scenario's own road without a key of
+    # their own: for a cell setting any one field, the road must be that of a scenario
+    # holding the value as its own (which keys its road from all its fields)
+    s = Scenario(span=20.0, approach=8.0, iri=100.0, profile_dx=0.5, max_offset=1.0)
+
+    def road(profile):
+        return None if profile is None else (profile.start, len(profile),
+                                             profile.elevation[:50].tolist())
+
+    for f in fields(Scenario):
+        value = getattr(s, f.name)
+        if not f.init or isinstance(value, (str, type(None))):
+            continue
+        cell = {f.name: value + 1 if isinstance(value, int) else value * 1.5 + 0.5}
+        own = replace(s, **cell)
+        assert road(s._build_many([cell])[0][2]) == road(own.build()[2]), f.name
+    for cell in ({"iri_unit": "m/km"}, {"iri": None}, {"start": "rest"}):
+        assert road(s._build_many([cell])[0][2]) == road(replace(s, **cell).build()[2])
 
 
 def test_generated_profile_is_the_seeded_iso8608_profile_scaled_to_the_iri():

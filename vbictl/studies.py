@@ -73,6 +73,11 @@ if TYPE_CHECKING:
 __all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "DafSpeedMap", "Scenario", "daf_vs_speed",
            "dominant_wavelengths", "monte_carlo", "summarize", "sweep"]
 
+#: The cell parameters a cell's road depends on (:meth:`Scenario._key` and the offset's
+#: shift); a cell that sets none of them crosses the scenario's own road.
+ROAD_PARAMETERS = frozenset({"iri", "iri_unit", "waviness", "realisation", "seed",
+                             "profile_dx", "approach", "span", "max_offset", "offset"})
+
 #: Generated profiles a :class:`Scenario` keeps for reuse (the most recently used).
 PROFILE_CACHE = 64
 
@@ -223,14 +228,17 @@ class Scenario:
                             _vehicle(float(p.vehicle_mass), float(p.vehicle_frequency),
                                      float(p.vehicle_damping)),
                             None, float(p.speed), float(p.approach)])
-        for member, profile in zip(members, self._profiles(ps)):
+        # a cell that sets none of what the road depends on has the scenario's own road
+        own = self._key(self)
+        keys = [own if params.keys().isdisjoint(ROAD_PARAMETERS) else self._key(p)
+                for p, params in zip(ps, cells)]
+        for member, profile in zip(members, self._profiles(ps, keys)):
             member[2] = profile
         return [tuple(m) for m in members]
 
-    def _profiles(self, ps) -> list:
-        """The profiles of some parameter sets (replaced scenarios), those not cached
-        generated together (:meth:`_generate`)."""
-        keys = [self._key(p) for p in ps]
+    def _profiles(self, ps, keys) -> list:
+        """The profiles of some parameter sets (replaced scenarios) with their :meth:`_key`,
+        those not cached generated together (:meth:`_generate`)."""
         # each distinct key once (cells of a sweep share a realisation: the first found it
         # in the cache and took it out, and every other cell generated it again)
         last_use = {key: i for i, key in enumerate(keys) if key is not None}
@@ -249,7 +257,8 @@ class Scenario:
 
     def _key(self, p):
         """Everything a generated profile depends on (its length changes its spectrum lines,
-        so the length is part of it); None when the profile is not generated."""
+        so the length is part of it); None when the profile is not generated. It reads
+        only :data:`ROAD_PARAMETERS`."""
         if p.profile is not None or p.iri is None:
             return None
         return (float(p.iri), p.iri_unit, float(p.waviness), int(p.realisation),
