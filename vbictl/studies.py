@@ -70,8 +70,9 @@ if TYPE_CHECKING:
     from .metrics import DafSense
     from .vehicles import Vehicle
 
-__all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "DafSpeedMap", "Scenario", "daf_vs_speed",
-           "dominant_wavelengths", "monte_carlo", "summarize", "sweep"]
+__all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "ROAD_PARAMETERS", "SHARED_ROAD_CHUNK",
+           "DafSpeedMap", "Scenario", "daf_vs_speed", "dominant_wavelengths", "monte_carlo",
+           "summarize", "sweep"]
 
 #: The cell parameters a cell's road depends on (:meth:`Scenario._key` and the offset's
 #: shift); a cell that sets none of them crosses the scenario's own road.
@@ -83,8 +84,17 @@ PROFILE_CACHE = 64
 
 #: Cells per vectorised batch by default: per crossing, batches of 512 ran 1.3x faster
 #: than batches of 4096 (whose working set outgrows the CPU's caches) and 1.08x
-#: faster than batches of 256 (fixed costs per batch), on a 16,384-cell sweep.
+#: faster than batches of 256 (fixed costs per batch), on a 16,384-cell sweep. A Monte
+#: Carlo's roads, one per member, still run fastest in batches of 512 (1,663 against
+#: 1,166 crossings/s in batches of 2,048).
 DEFAULT_CHUNK = 512
+
+#: Cells per batch by default when every cell crosses the scenario's own road (sets none
+#: of :data:`ROAD_PARAMETERS`): the road's tables are one for the batch, so a larger batch
+#: only spreads the fixed costs (grid, tables, references, PSDs) over more cells --
+#: an 8,192-cell sweep ran 11,101 crossings/s in batches of 2,048, 10,534 in 4,096,
+#: 10,195 in 1,024 and 9,039 in 512.
+SHARED_ROAD_CHUNK = 2048
 
 #: The metrics of a sweep: name -> (units, description).
 METRICS = {
@@ -445,7 +455,8 @@ def _run_cells(scenario, cells, options, *, chunk_size, client, checkpoint, show
                desc) -> dict:
     """Run parameter dicts in chunks (in process or on dask, resumable) -> flat metric arrays."""
     if chunk_size is None:
-        chunk_size = DEFAULT_CHUNK
+        shared = all(params.keys().isdisjoint(ROAD_PARAMETERS) for params in cells)
+        chunk_size = SHARED_ROAD_CHUNK if shared else DEFAULT_CHUNK
         if client is not None:  # at least about four tasks per worker, to balance the load
             workers = max(1, len(client.scheduler_info()["workers"]))
             chunk_size = min(chunk_size, max(16, math.ceil(len(cells) / (4 * workers))))
@@ -532,8 +543,9 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: StaticConvent
     dt : float, optional
         Largest time step (s), as in :func:`~vbictl.crossing_response`.
     chunk_size : int, optional
-        Cells per vectorised batch (default :data:`DEFAULT_CHUNK`, or fewer
-        so that each dask worker gets about four tasks).
+        Cells per vectorised batch (default :data:`SHARED_ROAD_CHUNK` when no cell sets a
+        road parameter, :data:`ROAD_PARAMETERS`, else :data:`DEFAULT_CHUNK`; or fewer so
+        that each dask worker gets about four tasks).
     client : dask.distributed.Client, optional
         Run the chunks on this cluster (nothing is started implicitly).
     checkpoint : path, optional
