@@ -579,17 +579,14 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: StaticConvent
     if "offset" in grid:
         scenario = replace(scenario, max_offset=max(scenario.max_offset, float(np.max(
             values[names.index("offset")]))))
-    cells = [{n: _python(v) for n, v in zip(names, combo)}
-             for combo in itertools.product(*values)]
+    # Python numbers, as .item() gives them, converted once per axis value, not per cell
+    cells = [dict(zip(names, combo)) for combo in itertools.product(*(v.tolist()
+                                                                         for v in values))]
     options = {"static": static, "window": window, "sense": sense, "dt": dt}
     flat = _run_cells(scenario, cells, options, chunk_size=chunk_size, client=client,
                       checkpoint=checkpoint, show_progress=show_progress, desc="sweep")
     return _dataset(flat, names, tuple(v.size for v in values), dict(zip(names, values)),
                     scenario, options)
-
-
-def _python(v):
-    return v.item() if hasattr(v, "item") else v
 
 
 class _Checkpoint:
