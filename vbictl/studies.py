@@ -231,13 +231,17 @@ class Scenario:
             if "start" in values:
                 check.choice("start", values["start"], START_CONVENTIONS)
         members = []
+        bridges: dict = {}  # this call's models by their raw values: a sweep repeats each
+        vehicles: dict = {}
         for p in ps:
-            members.append([_bridge(float(p.span), float(p.bridge_frequency),
-                                    float(p.bridge_mass), float(p.bridge_damping),
-                                    int(p.n_modes)),
-                            _vehicle(float(p.vehicle_mass), float(p.vehicle_frequency),
-                                     float(p.vehicle_damping)),
-                            None, float(p.speed), float(p.approach)])
+            b = (p.span, p.bridge_frequency, p.bridge_mass, p.bridge_damping, p.n_modes)
+            if b not in bridges:
+                bridges[b] = _bridge(float(b[0]), float(b[1]), float(b[2]), float(b[3]),
+                                     int(b[4]))
+            v = (p.vehicle_mass, p.vehicle_frequency, p.vehicle_damping)
+            if v not in vehicles:
+                vehicles[v] = _vehicle(float(v[0]), float(v[1]), float(v[2]))
+            members.append([bridges[b], vehicles[v], None, float(p.speed), float(p.approach)])
         # a cell that sets none of what the road depends on has the scenario's own road
         own = self._key(self)
         keys = [own if params.keys().isdisjoint(ROAD_PARAMETERS) else self._key(p)
@@ -367,10 +371,15 @@ def _run_chunk(scenario, cells, options) -> dict:
     n = len(members)
     out = {k: np.empty(n) for k in METRICS if k != "lift_off"}
     out["lift_off"] = np.zeros(n, dtype=bool)
+    # the cells' shared geometry, worked out once per distinct bridge, approach and start
+    geometry: dict = {}
     groups: dict = {}
     for i, (bridge, _, _, _, approach) in enumerate(members):
-        key = (type(bridge), round(bridge.length, 9), bridge.n_modes, round(approach, 9),
-               starts[i])
+        which = (id(bridge), approach, starts[i])
+        key = geometry.get(which)
+        if key is None:
+            key = geometry[which] = (type(bridge), round(bridge.length, 9), bridge.n_modes,
+                                     round(approach, 9), starts[i])
         groups.setdefault(key, []).append(i)
     for idx in groups.values():
         with warnings.catch_warnings():
@@ -396,12 +405,17 @@ def _run_chunk(scenario, cells, options) -> dict:
     # first sample at or after station 0, where the IRI run starts); the profiles of one
     # sample grid and range are filtered in one call
     ranges: dict = {}
+    crossed: dict = {}  # per distinct road, span and start
     for i, (bridge, _, profile, _, start) in enumerate(members):
         if profile is not None:
-            lo = profile.start + max(0, math.ceil(-profile.start / profile.dx - 1e-9)) * profile.dx
-            hi = min(profile.end, start + bridge.length)
-            ranges.setdefault((profile.start, profile.dx, len(profile), lo, hi), {}) \
-                .setdefault(id(profile), (profile, []))[1].append(i)
+            which = (id(profile), bridge.length, start)
+            key = crossed.get(which)
+            if key is None:
+                lo = (profile.start
+                      + max(0, math.ceil(-profile.start / profile.dx - 1e-9)) * profile.dx)
+                key = crossed[which] = (profile.start, profile.dx, len(profile), lo,
+                                        min(profile.end, start + bridge.length))
+            ranges.setdefault(key, {}).setdefault(id(profile), (profile, []))[1].append(i)
     for (_, _, _, lo, hi), distinct in ranges.items():
         values = _iri_values([p for p, _ in distinct.values()], start=lo, over=(lo, hi))
         rows = [i for _, idx in distinct.values() for i in idx]  # each cell's road: its row
