@@ -129,6 +129,25 @@ def test_lanes_kernel_matches_numpy_and_reuses_left_limits_bit_for_bit(monkeypat
     assert_same(_engine_numba.run_lanes(P, window), got, rtol=0.0)
 
 
+def test_lanes_kernel_in_chunks_of_steps_and_blocks_of_groups_is_bit_for_bit(monkeypatch):
+    # the lanes kernel runs blocks of groups through the crossing chunk by chunk: chunks
+    # of an odd number of steps (the state rows swap at every step, the road forces at
+    # the steps that reuse the left limits) and blocks of two groups and one give what
+    # one chunk and one block give
+    P = fleet_problem(B=37, n=6, n_vehicles=2, seed=3)
+    window = np.zeros(P.h.size + 1, bool)
+    window[P.h.size // 2:] = True
+    monkeypatch.setattr(_engine_numba, "_lanes_chunk", lambda S, step_bytes: S)
+    whole = _engine_numba.run_lanes(P, window)
+    args, _ = _engine_numba._generic_call(P, False, window, _engine_numba.LANES_WIDE)
+    rows = args[19].size // 5  # the five groups' workspaces, all in one block
+    monkeypatch.setattr(_engine_numba, "_lanes_chunk", lambda S, step_bytes: 7)
+    monkeypatch.setattr(_engine_numba, "LANES_BLOCK_BYTES", 8 * 2 * rows + 7)
+    args, _ = _engine_numba._generic_call(P, False, window, _engine_numba.LANES_WIDE)
+    assert args[21] == 7 and args[19].size == 2 * rows
+    assert_same(whole, _engine_numba.run_lanes(P, window), rtol=0.0)
+
+
 def test_wide_summaries_of_many_modes_choose_the_lanes_kernel():
     P = fleet_problem(B=20, n=8, n_vehicles=2, steps=50)
     best = _engine_numba._candidates(P, False, None)

@@ -23,8 +23,9 @@ position, the same stage tables), written as loops so that
   first stage wherever the two stages' tables are equal (no breakpoint at the
   node): the kernel then takes that stage's coupling from them;
 * summaries of many modes (a few axles) run a second generic kernel,
-  :func:`_kernel_lanes`, that advances eight members at a time through the whole
-  crossing, looping over the modes inside the group, so its states stay in L1.
+  :func:`_kernel_lanes`, that advances eight members at a time through the crossing,
+  looping over the modes inside the group, so its states stay in L1; blocks of such
+  groups run the crossing chunk by chunk, so the chunk's shape tables stay in L2.
 
 The kernels are compiled once and cached on disk (``cache=True``): the generic
 kernel once for every layout (its argument types do not depend on the layout),
@@ -701,8 +702,8 @@ def _lanes_layout(n, nx, na, nnz_v, nnz_a, n_rec):
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath=FASTMATH, _nrt=False)
 def _kernel_lanes(h, phi, dphi, on, reuse, rf, gf, phi_out, P3, spd, Vc, vptr, vcol, Ac,
-                  aptr, acol, W, y, window, w, onl, w_max, w_min, w_wmax, w_wmin, c_max,
-                  c_min, a_max, cl_max, cl_min, al_max):
+                  aptr, acol, W, y, window, w, onl, chunk, w_max, w_min, w_wmax, w_wmin,
+                  c_max, c_min, a_max, cl_max, cl_min, al_max):
     """A summary run of :func:`_kernel`'s arithmetic, :data:`LANES_WIDE` members at a time
     (see the section comment); the batch (every per-member array's last axis) is a
     multiple of them. ``P3``: the modal parameters ``1/M, C/M, K/M`` of each mode in
@@ -710,7 +711,14 @@ def _kernel_lanes(h, phi, dphi, on, reuse, rf, gf, phi_out, P3, spd, Vc, vptr, v
     ``(S, 3, na, n)`` (a step's tables are one stretch of memory: read at every step of
     every group, they streamed from memory in six strided streams, and the loads of the
     shape values stalled); ``rf``, ``gf``: the profile tables ``(S, 3, na, B or 1)`` flat;
-    ``w``: the workspace (:func:`_lanes_layout`), ``onl``: scratch of ``na`` indices.
+    ``w``: the workspaces (:func:`_lanes_layout`) of the groups run together, one after
+    the other; ``onl``: scratch of ``na`` indices.
+
+    The groups whose workspaces ``w`` holds go through the crossing together, ``chunk``
+    steps at a time (:func:`_lanes_chunk`): each group runs the chunk in turn, so the
+    chunk's shape tables, read by every group, come from the cache after the first (a
+    crossing's tables are MB: read from memory by every group, they cost 10 modes x 8
+    vehicles ~15 % of its time).
 
     Compiled without numba's reference counting (``_nrt=False``; the arrays are all the
     caller's, and none is kept): every call of a helper with a loop counted its array
@@ -731,59 +739,94 @@ def _kernel_lanes(h, phi, dphi, on, reuse, rf, gf, phi_out, P3, spd, Vc, vptr, v
     for a in rec:
         n_rec += a.shape[0]
     (oyt, oya, oyb, okacc, ovf, ovfl, ofw, oP, oV, oA, oW, osp, orec,
-     _) = _lanes_layout(n, nx, na, Vc.shape[0], Ac.shape[0], n_rec)
-    for oy in (oyt, oya, oyb):  # the zero input after each state's (the RK4 sums write
-        _st(w, L * (oy + nx + 2 * na), _bc(0.0))  # rows below nx only)
-    for b0 in range(0, y.shape[1], L):
-        _lanes_in(y, b0, w, L * oyt)
-        _lanes_in(P3, b0, w, L * oP)
-        _lanes_in(Vc, b0, w, L * oV)
-        _lanes_in(Ac, b0, w, L * oA)
-        _lanes_in(W, b0, w, L * oW)
-        _st(w, L * osp, _ld(spd, b0))
-        o = orec
-        for a in rec:
-            _lanes_in(a, b0, w, L * o)
-            o += a.shape[0]
-        sp = _ld(w, L * osp)
-        yt, ya, yb = L * oyt, L * oya, L * oyb
-        vf, vfl = L * ovf, L * ovfl
-        u2 = L * 2 * n  # a state's inputs, from its offset (_lanes_layout)
-        for k in range(S):
-            dt = _div(_bc(h[k]), sp)
-            half = _mul(_bc(0.5), dt)
-            if k > 0 and reuse[k]:  # as in _kernel: the left limits are stage 0's (the
-                vf, vfl = vfl, vf  # kinematics are yt's already)
-            else:
-                _lanes_couple(w, yt, 0, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp, sp)
-                _lanes_rows(w, nv, nr, vptr, vcol, L * oV, yt + u2, vf)
-            _lanes_note(w, k, yt, yt + u2, vf, n, nv, na, phi_out, L * oA, aptr, acol, L * oW,
-                        window, L * orec, False)
-            _lanes_advance(w, yt, 0, k, n, nv, na, phi, on, L * oP, L * oW, vf, L * ofw, onl,
-                           yt, L * okacc, half, 0, ya, L * oV, vptr, vcol, yt + u2)
-            src, dst = ya, yb
-            for mode in range(1, 4):
-                s = 1 if mode < 3 else 2
-                c = half if mode == 1 else (dt if mode == 2 else _mul(_bc(1.0 / 6.0), dt))
-                _lanes_couple(w, src, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp, sp)
-                _lanes_rows(w, nv, nr, vptr, vcol, L * oV, src + u2, vfl)
-                _lanes_advance(w, src, s, k, n, nv, na, phi, on, L * oP, L * oW, vfl,
-                               L * ofw, onl, yt, L * okacc, c, mode, dst, L * oV, vptr, vcol,
-                               src + u2)
-                src, dst = dst, src
-            yt, yb = yb, yt
-            _lanes_couple(w, yt, 2, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp, sp)
-            _lanes_rows(w, nv, nr, vptr, vcol, L * oV, yt + u2, vfl)
-            _lanes_note(w, k, yt, yt + u2, vfl, n, nv, na, phi_out, L * oA, aptr, acol, L * oW,
-                        window, L * orec, True)
-        vf, vfl = vfl, vf
-        _lanes_note(w, S, yt, yt + u2, vf, n, nv, na, phi_out, L * oA, aptr, acol, L * oW, window,
-                    L * orec, False)
-        _lanes_out(w, yt, y, b0)
-        o = orec
-        for a in rec:
-            _lanes_out(w, L * o, a, b0)
-            o += a.shape[0]
+     rows) = _lanes_layout(n, nx, na, Vc.shape[0], Ac.shape[0], n_rec)
+    G = w.size // (L * rows)  # groups run together
+    n_groups = y.shape[1] // L
+    for first in range(0, n_groups, G):
+        last = min(first + G, n_groups)
+        for g in range(first, last):
+            ow, b0 = L * rows * (g - first), L * g  # the group's workspace, first member
+            for oy in (oyt, oya, oyb):  # the zero input after each state's (the RK4 sums
+                _st(w, ow + L * (oy + nx + 2 * na), _bc(0.0))  # write rows below nx only)
+            _lanes_in(y, b0, w, ow + L * oyt)
+            _lanes_in(P3, b0, w, ow + L * oP)
+            _lanes_in(Vc, b0, w, ow + L * oV)
+            _lanes_in(Ac, b0, w, ow + L * oA)
+            _lanes_in(W, b0, w, ow + L * oW)
+            _st(w, ow + L * osp, _ld(spd, b0))
+            o = orec
+            for a in rec:
+                _lanes_in(a, b0, w, ow + L * o)
+                o += a.shape[0]
+        # the rows that hold the state and the road forces swap as the steps go, the same
+        # for every group: where they are at the start of a chunk
+        cyt, cyb, cvf, cvfl = L * oyt, L * oyb, L * ovf, L * ovfl
+        for k0 in range(0, S, chunk):
+            for g in range(first, last):
+                ow, b0 = L * rows * (g - first), L * g
+                sp = _ld(w, ow + L * osp)
+                ya = ow + L * oya
+                yt, yb, vf, vfl = ow + cyt, ow + cyb, ow + cvf, ow + cvfl
+                oV_, oP_, oW_, oA_ = ow + L * oV, ow + L * oP, ow + L * oW, ow + L * oA
+                ofw_, okacc_, orec_ = ow + L * ofw, ow + L * okacc, ow + L * orec
+                u2 = L * 2 * n  # a state's inputs, from its offset (_lanes_layout)
+                for k in range(k0, min(k0 + chunk, S)):
+                    dt = _div(_bc(h[k]), sp)
+                    half = _mul(_bc(0.5), dt)
+                    if k > 0 and reuse[k]:  # as in _kernel: the left limits are stage 0's
+                        vf, vfl = vfl, vf  # (the kinematics are yt's already)
+                    else:
+                        _lanes_couple(w, yt, 0, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp,
+                                      sp)
+                        _lanes_rows(w, nv, nr, vptr, vcol, oV_, yt + u2, vf)
+                    _lanes_note(w, k, yt, yt + u2, vf, n, nv, na, phi_out, oA_, aptr, acol,
+                                oW_, window, orec_, False)
+                    _lanes_advance(w, yt, 0, k, n, nv, na, phi, on, oP_, oW_, vf, ofw_, onl,
+                                   yt, okacc_, half, 0, ya, oV_, vptr, vcol, yt + u2)
+                    src, dst = ya, yb
+                    for mode in range(1, 4):
+                        s = 1 if mode < 3 else 2
+                        c = half if mode == 1 else (dt if mode == 2 else
+                                                    _mul(_bc(1.0 / 6.0), dt))
+                        _lanes_couple(w, src, s, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp,
+                                      sp)
+                        _lanes_rows(w, nv, nr, vptr, vcol, oV_, src + u2, vfl)
+                        _lanes_advance(w, src, s, k, n, nv, na, phi, on, oP_, oW_, vfl, ofw_,
+                                       onl, yt, okacc_, c, mode, dst, oV_, vptr, vcol,
+                                       src + u2)
+                        src, dst = dst, src
+                    yt, yb = yb, yt
+                    _lanes_couple(w, yt, 2, k, b0, n, nv, na, phi, dphi, on, rf, gf, Bp, sp)
+                    _lanes_rows(w, nv, nr, vptr, vcol, oV_, yt + u2, vfl)
+                    _lanes_note(w, k, yt, yt + u2, vfl, n, nv, na, phi_out, oA_, aptr, acol,
+                                oW_, window, orec_, True)
+            cyt, cyb, cvf, cvfl = yt - ow, yb - ow, vf - ow, vfl - ow
+        for g in range(first, last):
+            ow, b0 = L * rows * (g - first), L * g
+            yt, vf = ow + cyt, ow + cvfl  # the end node's signals: the last left limits
+            _lanes_note(w, S, yt, yt + L * 2 * n, vf, n, nv, na, phi_out, ow + L * oA, aptr,
+                        acol, ow + L * oW, window, ow + L * orec, False)
+            _lanes_out(w, yt, y, b0)
+            o = orec
+            for a in rec:
+                _lanes_out(w, ow + L * o, a, b0)
+                o += a.shape[0]
+
+
+#: Bytes of tables (shapes, slopes, profile) that a chunk of :func:`_kernel_lanes`'s steps
+#: reads: the chunk's tables stay in the L2 cache (512 kB a core on the machine measured)
+#: while each group of the block runs it.
+LANES_CHUNK_BYTES = 1 << 18
+
+#: Bytes of the workspaces of the groups that :func:`_kernel_lanes` runs together, chunk
+#: by chunk.
+LANES_BLOCK_BYTES = 1 << 22
+
+
+def _lanes_chunk(S: int, step_bytes: int) -> int:
+    """The steps of a chunk of :func:`_kernel_lanes` (:data:`LANES_CHUNK_BYTES`), given the
+    bytes of tables a step reads."""
+    return max(1, min(S, LANES_CHUNK_BYTES // max(step_bytes, 1)))
 
 
 def _nonzero_columns(a) -> tuple[np.ndarray, np.ndarray]:
@@ -888,7 +931,12 @@ def _generic_call(P, full: bool, window, lanes: int = 1):
                 for a in (r, g))
         rows = _lanes_layout(M.shape[1], y.shape[0], na, vehicle[0].shape[0],
                              accel[0].shape[0], sum(a.shape[0] for a in extremes.values()))
-        records = (window, np.empty(lanes * rows[-1]), np.zeros(max(na, 1), dtype=np.uint64))
+        # the groups run together chunk by chunk (_kernel_lanes): as many workspaces as
+        # LANES_BLOCK_BYTES hold
+        together = min(Bpad // lanes, max(1, LANES_BLOCK_BYTES // (8 * lanes * rows[-1])))
+        records = (window, np.empty(together * lanes * rows[-1]),
+                   np.zeros(max(na, 1), dtype=np.uint64),
+                   _lanes_chunk(S, 16 * tables[0][0].size + tables[2][0].size + 16 * r.size // S))
     phi, dphi, on = (np.ascontiguousarray(a, dtype=a.dtype if a.dtype == bool else float)
                      for a in tables)
     args = (np.ascontiguousarray(P.h, dtype=float), phi, dphi, on, _continuous(P),
