@@ -145,6 +145,7 @@ def test_lanes_kernel_in_chunks_of_steps_and_blocks_of_groups_is_bit_for_bit(mon
     monkeypatch.setattr(_engine_numba, "LANES_BLOCK_BYTES", 8 * 2 * rows + 7)
     args, _ = _engine_numba._generic_call(P, False, window, _engine_numba.LANES_WIDE)
     assert args[21] == 7 and args[19].size == 2 * rows
+    assert args[19].ctypes.data % 64 == 0  # the workspace's rows are cache lines
     assert_same(whole, _engine_numba.run_lanes(P, window), rtol=0.0)
 
 

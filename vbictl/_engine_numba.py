@@ -829,6 +829,17 @@ def _lanes_chunk(S: int, step_bytes: int) -> int:
     return max(1, min(S, LANES_CHUNK_BYTES // max(step_bytes, 1)))
 
 
+def _empty_lines(size: int) -> np.ndarray:
+    """``np.empty(size)`` that starts a 64-byte cache line, for :func:`_kernel_lanes`'s
+    workspace: each of its rows of eight doubles is then one line, and none of the
+    kernel's 32-byte loads and stores spans two (off by 16 or 48 bytes, as ``np.empty``
+    may give, half of them did: 10 modes x 8 vehicles 239-249 ns a member-step against
+    200-209)."""
+    buf = np.empty(size + 8)
+    start = (-buf.ctypes.data % 64) // 8  # numpy's data are 8-byte aligned at least
+    return buf[start:start + size]
+
+
 def _nonzero_columns(a) -> tuple[np.ndarray, np.ndarray]:
     """``(ptr, col)``: the columns of the ``(B, rows, cols)`` member matrices ``a`` that are
     non-zero for some member, row ``i``'s in ``col[ptr[i]:ptr[i + 1]]``."""
@@ -934,7 +945,7 @@ def _generic_call(P, full: bool, window, lanes: int = 1):
         # the groups run together chunk by chunk (_kernel_lanes): as many workspaces as
         # LANES_BLOCK_BYTES hold
         together = min(Bpad // lanes, max(1, LANES_BLOCK_BYTES // (8 * lanes * rows[-1])))
-        records = (window, np.empty(together * lanes * rows[-1]),
+        records = (window, _empty_lines(together * lanes * rows[-1]),
                    np.zeros(max(na, 1), dtype=np.uint64),
                    _lanes_chunk(S, 16 * tables[0][0].size + tables[2][0].size + 16 * r.size // S))
     phi, dphi, on = (np.ascontiguousarray(a, dtype=a.dtype if a.dtype == bool else float)
