@@ -147,6 +147,12 @@ def test_lanes_kernel_in_chunks_of_steps_and_blocks_of_groups_is_bit_for_bit(mon
     assert args[21] == 7 and args[19].size == 2 * rows
     assert args[19].ctypes.data % 64 == 0  # the workspace's rows are cache lines
     assert_same(whole, _engine_numba.run_lanes(P, window), rtol=0.0)
+    # a profile per member is no table the groups share: it makes the chunks no shorter
+    monkeypatch.undo()
+    shared = _engine_numba._generic_call(P, False, window, _engine_numba.LANES_WIDE)[0][21]
+    P.r = np.repeat(P.r, P.M.shape[0], axis=2)
+    P.g = np.repeat(P.g, P.M.shape[0], axis=2)
+    assert _engine_numba._generic_call(P, False, window, _engine_numba.LANES_WIDE)[0][21] >= shared
 
 
 def test_wide_summaries_of_many_modes_choose_the_lanes_kernel():

@@ -825,7 +825,7 @@ LANES_BLOCK_BYTES = 1 << 22
 
 def _lanes_chunk(S: int, step_bytes: int) -> int:
     """The steps of a chunk of :func:`_kernel_lanes` (:data:`LANES_CHUNK_BYTES`), given the
-    bytes of tables a step reads."""
+    bytes of tables a step reads for every group."""
     return max(1, min(S, LANES_CHUNK_BYTES // max(step_bytes, 1)))
 
 
@@ -945,9 +945,12 @@ def _generic_call(P, full: bool, window, lanes: int = 1):
         # the groups run together chunk by chunk (_kernel_lanes): as many workspaces as
         # LANES_BLOCK_BYTES hold
         together = min(Bpad // lanes, max(1, LANES_BLOCK_BYTES // (8 * lanes * rows[-1])))
+        # the bytes of a step's tables that every group reads: the shapes, slopes and
+        # flags, and a shared profile (a profile per member is read once whatever the order)
+        shared = 16 * tables[0][0].size + tables[2][0].size + (16 * 3 * na if P.r.shape[2] == 1
+                                                               else 0)
         records = (window, _empty_lines(together * lanes * rows[-1]),
-                   np.zeros(max(na, 1), dtype=np.uint64),
-                   _lanes_chunk(S, 16 * tables[0][0].size + tables[2][0].size + 16 * r.size // S))
+                   np.zeros(max(na, 1), dtype=np.uint64), _lanes_chunk(S, shared))
     phi, dphi, on = (np.ascontiguousarray(a, dtype=a.dtype if a.dtype == bool else float)
                      for a in tables)
     args = (np.ascontiguousarray(P.h, dtype=float), phi, dphi, on, _continuous(P),
