@@ -1003,7 +1003,8 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
         h_max = float(speeds.min() * _dt_from_frequency(float(freqs.max()), dt))
     shared_profile = all(p is profile_list[0] for p in profile_list)
     distinct = list({id(p): p for p in profile_list}.values())
-    for p in distinct:
+    # coverage is a matter of the stations: once per distinct first and last one
+    for p in {(p.start, p.end) if p is not None else None: p for p in distinct}.values():
         check_coverage(p, axle_layout(ref_v), x_end)
     x, xs, axles, phi, dphi, pts = geometry(ref_b, ref_v, distinct, bridge_start, x_end,
                                               h_max, output_points, members=B, full=False)
