@@ -140,6 +140,10 @@ def test_resume_after_interruption_is_identical(tmp_path, monkeypatch):
     resumed = sweep(grid, SMALL, dt=DT, chunk_size=2, checkpoint=tmp_path)
     assert len(counted) == 1  # only the missing third chunk
     xr.testing.assert_identical(resumed, whole)
+    # resumed without a chunk size: the checkpoint's own, whatever today's default
+    again = sweep(grid, SMALL, dt=DT, checkpoint=tmp_path)
+    assert len(counted) == 1  # nothing recomputed
+    xr.testing.assert_identical(again, whole)
     with pytest.raises(ValueError, match="different sweep"):
         sweep({"bridge_frequency": [2.0]}, SMALL, dt=DT, chunk_size=2, checkpoint=tmp_path)
 

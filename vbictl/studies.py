@@ -468,6 +468,11 @@ def _power_at(psds, rows, n: np.ndarray) -> np.ndarray:
 def _run_cells(scenario, cells, options, *, chunk_size, client, checkpoint, show_progress,
                desc) -> dict:
     """Run parameter dicts in chunks (in process or on dask, resumable) -> flat metric arrays."""
+    if chunk_size is None and checkpoint is not None:
+        # resuming: the chunks the checkpoint was started with (its defaults may have been
+        # others), if it is this sweep's; any other is refused below as before
+        chunk_size = _Checkpoint.chunk_size_of(Path(checkpoint),
+                                               _definition_hash(scenario, cells, options))
     if chunk_size is None:
         shared = all(params.keys().isdisjoint(ROAD_PARAMETERS) for params in cells)
         chunk_size = SHARED_ROAD_CHUNK if shared else DEFAULT_CHUNK
@@ -559,7 +564,8 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: StaticConvent
     chunk_size : int, optional
         Cells per vectorised batch (default :data:`SHARED_ROAD_CHUNK` when no cell sets a
         road parameter, :data:`ROAD_PARAMETERS`, else :data:`DEFAULT_CHUNK`; or fewer so
-        that each dask worker gets about four tasks).
+        that each dask worker gets about four tasks; resuming a ``checkpoint``, the chunks
+        it was started with).
     client : dask.distributed.Client, optional
         Run the chunks on this cluster (nothing is started implicitly).
     checkpoint : path, optional
@@ -623,6 +629,15 @@ class _Checkpoint:
                                  f"({old}); use another folder or delete it")
         else:
             manifest.write_text(json.dumps(info))
+
+    @staticmethod
+    def chunk_size_of(folder: Path, digest: str) -> int | None:
+        """The chunk size of the checkpoint in ``folder`` if it holds the sweep ``digest``."""
+        try:
+            info = json.loads((folder / "manifest.json").read_text())
+            return int(info["chunk_size"]) if info.get("definition") == digest else None
+        except (OSError, ValueError, KeyError, TypeError):
+            return None  # no checkpoint yet, or one the constructor will name
 
     def load(self) -> dict[int, dict]:
         done = {}
