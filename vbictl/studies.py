@@ -89,11 +89,11 @@ PROFILE_CACHE = 64
 #: 1,166 crossings/s in batches of 2,048).
 DEFAULT_CHUNK = 512
 
-#: Cells per batch by default when every cell crosses the scenario's own road (sets none
-#: of :data:`ROAD_PARAMETERS`): the road's tables are one for the batch, so a larger batch
-#: only spreads the fixed costs (grid, tables, references, PSDs) over more cells --
-#: an 8,192-cell sweep ran 11,101 crossings/s in batches of 2,048, 10,534 in 4,096,
-#: 10,195 in 1,024 and 9,039 in 512.
+#: Cells per batch by default, in process, when every cell crosses the scenario's own road
+#: (sets none of :data:`ROAD_PARAMETERS`): the road's tables are one for the batch, so a
+#: larger batch only spreads the fixed costs (grid, tables, references, PSDs) over more
+#: cells -- an 8,192-cell sweep ran 11,101 crossings/s in batches of 2,048, 10,534 in
+#: 4,096, 10,195 in 1,024 and 9,039 in 512. On dask, :data:`DEFAULT_CHUNK`.
 SHARED_ROAD_CHUNK = 2048
 
 #: The metrics of a sweep: name -> (units, description).
@@ -474,7 +474,11 @@ def _run_cells(scenario, cells, options, *, chunk_size, client, checkpoint, show
         chunk_size = _Checkpoint.chunk_size_of(Path(checkpoint),
                                                _definition_hash(scenario, cells, options))
     if chunk_size is None:
-        shared = all(params.keys().isdisjoint(ROAD_PARAMETERS) for params in cells)
+        # in process only: on a dask cluster the workers' batches share the machine's
+        # caches, and chunks of 512 ran faster there (a 32,768-cell sweep on 2 workers:
+        # 1.64 s in chunks of 512, 1.95 s in 2,048)
+        shared = client is None and all(params.keys().isdisjoint(ROAD_PARAMETERS)
+                                        for params in cells)
         chunk_size = SHARED_ROAD_CHUNK if shared else DEFAULT_CHUNK
         if client is not None:  # at least about four tasks per worker, to balance the load
             workers = max(1, len(client.scheduler_info()["workers"]))
@@ -562,10 +566,10 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: StaticConvent
     dt : float, optional
         Largest time step (s), as in :func:`~vbictl.crossing_response`.
     chunk_size : int, optional
-        Cells per vectorised batch (default :data:`SHARED_ROAD_CHUNK` when no cell sets a
-        road parameter, :data:`ROAD_PARAMETERS`, else :data:`DEFAULT_CHUNK`; or fewer so
-        that each dask worker gets about four tasks; resuming a ``checkpoint``, the chunks
-        it was started with).
+        Cells per vectorised batch (default, in process, :data:`SHARED_ROAD_CHUNK` when no
+        cell sets a road parameter, :data:`ROAD_PARAMETERS`, else :data:`DEFAULT_CHUNK`;
+        on dask :data:`DEFAULT_CHUNK` or fewer, so that each worker gets about four tasks;
+        resuming a ``checkpoint``, the chunks it was started with).
     client : dask.distributed.Client, optional
         Run the chunks on this cluster (nothing is started implicitly).
     checkpoint : path, optional
