@@ -215,10 +215,12 @@ def _default_step(bridge, axles, M, C, K, blocks, speeds) -> float:
 
     Each member's frequency bound (an upper bound, widened by 1e-9 against the rounding
     of the eigen-solves) gives a lower bound of its step; a member whose lower bound is
-    above a step already solved exactly cannot be the smallest. The bound is within ~10 %
-    of the frequency, so a sweep solves the few members near the smallest step, not all
-    (their solves were a sixth of a sweep's time outside the engine). The same step, to
-    the bit, as solving every member (``tests/test_simulate.py``).
+    above a step already solved exactly cannot be the smallest. How many are solved
+    depends on how close the bound is: 4-22 % above the frequency for 300 random beams
+    of 6 modes under sprung masses (2-3 solved), up to 1.8x for one mode (a sweep chunk
+    still solves 61-226 of 512). The bound costs a tenth of the solve at 64 x 64 states
+    (112 against 1,210 us), a third at 4 x 4. The same step, to the bit, as solving
+    every member (``tests/test_simulate.py``).
     """
     def steps(members):
         exact = _highest_frequencies(bridge, axles, M[members], C[members], K[members],
