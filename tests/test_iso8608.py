@@ -91,6 +91,9 @@ def test_compiled_harmonic_coefficients_equal_numpys_bit_for_bit(monkeypatch, kw
     pytest.importorskip("numba")
     from vbictl.profiles import _iso8608_numba, iso8608
 
+    if not _iso8608_numba.same_bits():  # there the compiled loop is never used
+        assert iso8608._compiled_phases() is None
+        pytest.skip("the compiled loop runs only with glibc and a numba without SVML")
     _iso8608_numba.compile_spec()
     monkeypatch.setattr(iso8608, "SYNTHESIS_BYTES", 1 << 16)  # several blocks
     seeds = [0, 7, [3, 4, 2000], 2**40]
@@ -103,6 +106,18 @@ def test_compiled_harmonic_coefficients_equal_numpys_bit_for_bit(monkeypatch, kw
     fast, slow = made(_iso8608_numba.phase_coefficients), made(None)
     for a, b in zip(fast, slow):
         np.testing.assert_array_equal(a.elevation, b.elevation)
+
+
+def test_compiled_harmonics_are_left_out_where_their_bits_could_differ(monkeypatch):
+    # numba with Intel's SVML vectorises cos and sin with other roundings: numpy then forms
+    # the coefficients, whether or not the loop is compiled
+    pytest.importorskip("numba")
+    from numba.core import config
+
+    from vbictl.profiles import _iso8608_numba, iso8608
+
+    monkeypatch.setattr(config, "USING_SVML", True, raising=False)
+    assert not _iso8608_numba.same_bits() and iso8608._compiled_phases() is None
 
 
 def test_profiles_scaled_together_equal_each_scaled_alone():

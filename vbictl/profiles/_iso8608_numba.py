@@ -7,7 +7,8 @@ the other for each harmonic, ~45 ns, 90 us for a realisation's 2,063 harmonics (
 spacing, a 75 m road) -- as long as its inverse FFT. This loop makes the same two calls,
 which LLVM joins into one ``sincos``, and writes each coefficient in place (~25 ns a
 harmonic). The same C functions of the same phases, times the same amplitudes: the same
-bits as numpy's (``tests/test_iso8608.py``).
+bits as numpy's (``tests/test_iso8608.py``) -- where that holds (:func:`same_bits`: glibc,
+numba without SVML); elsewhere numpy keeps forming them.
 
 It compiles in well under a second, once per installation (``vbictl warmup`` covers
 it); until then numpy forms the coefficients and a background process compiles it
@@ -39,6 +40,18 @@ def phase_coefficients(phases, harmonics, scaled, coef):  # pragma: no cover - c
             phase = phases[i, k]
             coef[i, 2 * k] = scaled[j] * math.cos(phase)
             coef[i, 2 * k + 1] = scaled[j] * math.sin(phase)
+
+
+def same_bits() -> bool:
+    """Whether :func:`phase_coefficients` gives numpy's bits here: on glibc, whose ``cexp``
+    of ``i phi`` (numpy's complex exp) is its own ``cos`` and ``sin`` of ``phi``, with a
+    numba that does not vectorise the calls with Intel's SVML (other roundings). Elsewhere
+    numpy forms the coefficients: a seeded profile must not depend on the path."""
+    import platform
+
+    from numba.core import config
+
+    return platform.libc_ver()[0] == "glibc" and not getattr(config, "USING_SVML", False)
 
 
 def dummy_args():

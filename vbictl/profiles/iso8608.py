@@ -267,13 +267,19 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
 
 def _compiled_phases():
     """:func:`vbictl.profiles._iso8608_numba.phase_coefficients` once it is compiled (else it
-    starts compiling in the background), or None: numpy forms the coefficients."""
+    starts compiling in the background), or None: numpy forms the coefficients.
+
+    Only where both make the same C library calls (:func:`_iso8608_numba.same_bits`), so
+    that a seeded profile never depends on whether the loop was compiled yet."""
     from .._backend import numba_available
 
     if not numba_available():
         return None
     from .. import _jit
     from . import _iso8608_numba as kernels
+
+    if not kernels.same_bits():
+        return None
 
     if _jit.ready_or_background(kernels.phase_coefficients, kernels.dummy_args(), kernels.SPEC):
         return kernels.phase_coefficients
