@@ -92,7 +92,8 @@ try:
     print(f"read {profile.metadata['source']}")
 except vb.datasets.DatasetUnavailable as exc:
     REAL = False
-    profile = vb.scale_to_iri(vb.iso8608_profile(1679.1 * inch, 25e-3, road_class="C",
+    # the file's 1,707 samples 25 mm apart (1679.1 in would round down to 1,706)
+    profile = vb.scale_to_iri(vb.iso8608_profile(1706 * 25e-3, 25e-3, road_class="C",
                                                  seed=76, name="generated stand-in"),
                               218.8, unit="in/mi")
     print(f"NOTE: {exc}\nUsing a seeded generated ISO 8608 profile at IRI 218.8 in/mi "

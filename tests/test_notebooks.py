@@ -23,7 +23,14 @@ def test_notebook_executes(path, tmp_path, monkeypatch):
     nb = jupytext.read(path)
     client = nbclient.NotebookClient(nb, timeout=600, kernel_name="python3",
                                      resources={"metadata": {"path": str(tmp_path)}})
-    client.execute()  # raises CellExecutionError with the failing cell's traceback
+    try:
+        client.execute()  # raises CellExecutionError with the failing cell's traceback
+    except nbclient.exceptions.CellExecutionError as exc:
+        # as the shared_data fixture: a notebook of the reference profiles skips only when
+        # they can be had from nowhere (no ../shared/data, $VBICTL_DATA, cache or network)
+        if exc.ename == "DatasetUnavailable":
+            pytest.skip(f"reference data cannot be had: {exc.evalue}")
+        raise
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
               if o.get("output_type") == "error"]
     assert not errors
