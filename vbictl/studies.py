@@ -55,7 +55,7 @@ from ._backend import resolve_backend
 from .bridges import STATIC_CONVENTIONS, SimplySupportedBeam
 from .metrics import AASHTO_IM, DAF_SENSES
 from .profiles import Profile
-from .profiles.spectral import _psd_rows
+from .profiles.spectral import _psd_of_rows
 from .simulate import START_CONVENTIONS, batch_crossings
 from .units import ft, inch, slinch
 from .vehicles import SprungMass
@@ -434,8 +434,13 @@ def _crossed_psds(profiles, lo, hi):
     """``(n, psd)``: the Welch PSDs (default segments: a quarter of the road) of the roads
     from ``lo`` to ``hi`` of profiles of one sample grid, one row each, in one call; None
     if the roads are too short for one."""
-    roads = [profile.slice(lo, hi) for profile in profiles]
-    return _psd_rows(roads)[:2] if len(roads[0]) >= 32 else None
+    # the profiles share their stations (the caller groups them so): one slice's indices
+    # serve all, their samples gathered into one array (a Profile each cost 15 us a sample)
+    i0, i1 = profiles[0]._index_range(lo, hi)
+    if i1 + 1 - i0 < 32:
+        return None
+    roads = np.stack([profile.elevation[i0:i1 + 1] for profile in profiles])
+    return _psd_of_rows(roads, profiles[0].dx)[:2]
 
 
 def _power_at(psds, rows, n: np.ndarray) -> np.ndarray:

@@ -191,29 +191,36 @@ def _psd_rows(profiles, *, quantity="elevation", segment_length=None, overlap=0.
     first = profiles[0]
     if any(len(p) != len(first) or p.dx != first.dx for p in profiles[1:]):
         raise ValueError("profiles of one Welch call must share their length and spacing")
+    return _psd_of_rows(np.stack([p.elevation for p in profiles]), first.dx, quantity=quantity,
+                        segment_length=segment_length, overlap=overlap, window=window,
+                        detrend=detrend)
+
+
+def _psd_of_rows(z, dx, *, quantity="elevation", segment_length=None, overlap=0.5,
+                 window="hann", detrend="linear"):
+    """:func:`_psd_rows` of the rows of ``z`` (``(profiles, samples)``, ``dx`` apart)."""
     check.choice("quantity", quantity, tuple(_WEIGHT_POWER))
     check.choice("detrend", detrend, ("linear", "constant"))
     overlap = check.in_range("overlap", overlap, 0.0, 1.0)
-    n_samples = len(first)
+    n_samples = z.shape[-1]
     if segment_length is None:
         nperseg = max(8, n_samples // 4)
     else:
         seg = check.positive("segment_length", segment_length)
-        nperseg = round(seg / first.dx)
+        nperseg = round(seg / dx)
         if nperseg < 8 or nperseg > n_samples:
             raise ValueError(
-                f"segment_length must be between {8 * first.dx:g} m and the profile length "
-                f"{n_samples * first.dx:g} m, got {seg:g}")
+                f"segment_length must be between {8 * dx:g} m and the profile length "
+                f"{n_samples * dx:g} m, got {seg:g}")
     nperseg = min(nperseg, n_samples)
     if n_samples < 8:
         raise ValueError(f"profile needs at least 8 samples for a PSD, got {n_samples}")
     noverlap = min(round(overlap * nperseg), nperseg - 1)
-    n, pxx = _welch(np.stack([p.elevation for p in profiles]), first.dx, nperseg, noverlap,
-                    window, detrend)
+    n, pxx = _welch(z, dx, nperseg, noverlap, window, detrend)
     power = _WEIGHT_POWER[quantity]
     if power:
         pxx = pxx * (2 * np.pi * n) ** power
-    return n, pxx, quantity, {"segment_length": nperseg * first.dx, "window": window,
+    return n, pxx, quantity, {"segment_length": nperseg * dx, "window": window,
                               "detrend": detrend}
 
 
