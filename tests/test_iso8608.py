@@ -149,6 +149,49 @@ def test_a_generator_passed_in_advances_by_one_phase_per_harmonic():
     assert rng.random() == twin.random()
 
 
+def test_short_roads_sum_their_harmonics_by_the_chirp_transform():
+    # a 75 m road at 1 in (the studies' default) has a 28,800-point grid and 2,959 samples:
+    # its harmonics are summed by Bluestein's chirp z-transform (5,120 points); that must be
+    # the inverse real FFT of the same coefficients to rounding, and the harmonic sum
+    # z_j = sum_k a_k cos(2 pi j k / m + phi_k) itself (the docstring's formula, summed
+    # directly here) -- 1e-12 of the rms, against ~4e-15 seen
+    from vbictl.profiles import iso8608
+
+    dx, length = 0.0254, 75.152
+    seeds = [1, 2, 3]
+    fast = iso8608._iso8608_profiles(length, dx, seeds, [None] * 3, gd0=1e-4)
+    n = len(fast[0])
+    m, amplitude = iso8608._amplitudes(n, dx, 1e-4, 2.0, (0.011, 2.83), vb.ISO8608_N0)
+    used = np.flatnonzero(amplitude)
+    assert iso8608._chirp_plan(m, n, int(used[0]), int(used[-1])) is not None  # it is used
+    original = iso8608._chirp_plan
+    try:
+        iso8608._chirp_plan = lambda *args: None
+        plain = iso8608._iso8608_profiles(length, dx, seeds, [None] * 3, gd0=1e-4)
+    finally:
+        iso8608._chirp_plan = original
+    for a, b in zip(fast, plain):
+        assert np.max(np.abs(a.elevation - b.elevation)) <= 1e-12 * np.std(b.elevation)
+    # the first 200 samples of seed 1, summed harmonic by harmonic
+    phases = np.random.default_rng(1).uniform(0.0, 2 * np.pi, size=amplitude.size)
+    j = np.arange(200)[:, None]
+    direct = np.sum(amplitude[used] * np.cos(2 * np.pi * j * used / m + phases[used]), axis=1)
+    assert np.max(np.abs(fast[0].elevation[:200] - direct)) <= 1e-12 * np.std(direct)
+
+
+def test_the_nyquist_harmonic_carries_its_power():
+    # dx = 0.25 m puts Nyquist (2 cycles/m) in the band; in a band around it of one
+    # harmonic, that harmonic is +-sqrt(P) (-1)^j, of variance P = the band integral
+    # (it had a quarter of it: P / 4). Exact but for the mean of 1,601 alternating signs.
+    from vbictl.profiles import iso8608
+
+    band = (1.999, 2.0)
+    expected = iso8608._power_between(band[0], band[1], 1e-4, 2.0, vb.ISO8608_N0)
+    for seed in (0, 1):
+        p = vb.iso8608_profile(400.0, 0.25, gd0=1e-4, band=band, seed=seed)
+        assert np.var(p.elevation) == pytest.approx(expected, rel=1e-6)
+
+
 def test_variance_is_band_integral():
     # Harmonic powers are exact integrals of Gd over the band, so the expected variance is
     # Gd(n0) n0^2 (1/n_min - 1/n_max) for w = 2; a 50 km realisation scatters by ~3 %

@@ -223,6 +223,47 @@ def _amplitudes(n_samples, dx, gd, waviness, band, n0):
     return m, amplitude
 
 
+@functools.lru_cache(maxsize=16)
+def _chirp_plan(m, n_samples, k_lo, k_hi):
+    """What :func:`_realisations` needs to sum harmonics ``k_lo..k_hi`` of an ``m``-point
+    grid at samples ``0..n_samples-1`` as a convolution (Bluestein's chirp z-transform), or
+    None where one inverse real FFT of ``m`` points is cheaper.
+
+    ``y_j = sum_k d_k W^(jk)`` with ``W = exp(2 pi i / m)`` and ``jk = (j^2 + k^2 -
+    (j - k)^2) / 2`` is ``chi_j sum_k (d_k chi_k) conj(chi_(j-k))``, ``chi_t = exp(i pi t^2 /
+    m)``: a convolution of the ``S = k_hi - k_lo + 1`` harmonics with ``n_samples + S - 1``
+    chirp values, two complex FFTs of ``L >= n_samples + S - 1`` points. A short road's
+    grid is long (``m dx >= 8 / n_min``: 28,800 points for a 75 m road at 1 in, 2,959
+    samples) and only one harmonic in seven carries power, so ``L`` (5,120 there) is a
+    fraction of ``m``: two 5,120-point complex FFTs took 49 us against 112 us for the
+    28,800-point real one. ``t^2`` is reduced modulo ``2 m`` in integers first, so each
+    chirp value is accurate to its last bit whatever ``t``.
+
+    Returns ``(L, chi_k (S,), kernel (L,): the FFT of the chirp column, chi_j
+    (n_samples,))``, read-only, or None.
+    """
+    size = k_hi - k_lo + 1
+    length = fft.next_fast_len(n_samples + size - 1, real=True)  # 2^a 3^b 5^c points
+    # 2 complex FFTs of L points (and the products) against a real one of m, in units of
+    # points x log2(points): measured, the chirp transform is faster below ~4 / 5.5 of
+    # 4 L log L / (m log m) (13 % faster a realisation at 0.59, even at 0.84, slower at 0.97)
+    if 5.5 * length * np.log2(length) >= m * np.log2(m):
+        return None
+
+    def chirp(t):
+        t = np.asarray(t, dtype=np.int64)
+        return np.exp(1j * np.pi * ((t * t) % (2 * m)) / m)
+
+    column = np.zeros(length, dtype=complex)
+    column[:n_samples + size - 1] = np.conj(chirp(np.arange(n_samples + size - 1)
+                                                  - (size - 1) - k_lo))
+    plan = (length, chirp(np.arange(k_lo, k_hi + 1)), fft.fft(column), chirp(np.arange(
+        n_samples)))
+    for a in plan[1:]:
+        a.flags.writeable = False  # shared by every caller of the cache
+    return plan
+
+
 def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
                   draw_all=True) -> np.ndarray:
     """Elevations ``(len(rngs), n_samples)`` of random-phase realisations, one per generator.
@@ -231,9 +272,11 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
     row equals the profile of that seed. Only the harmonics inside the band carry power
     (at 1 in spacing about one in seven): their phase factors alone are computed, and with
     ``draw_all=False`` (generators that are not used afterwards) only the phases up to the
-    last of them are drawn -- the first values of a longer draw. The inverse FFTs run as
-    batched calls of at most :data:`SYNTHESIS_BYTES` of coefficients, in one buffer that
-    is zero outside the band once and overwritten inside it for each block.
+    last of them are drawn -- the first values of a longer draw. The sums run as batched
+    FFT calls of at most :data:`SYNTHESIS_BYTES` of coefficients, in one buffer that is
+    zero outside the band once and overwritten inside it for each block: the chirp
+    z-transform of :func:`_chirp_plan` where it is cheaper (short roads), else one inverse
+    real FFT of the whole grid.
     """
     m, amplitude = _amplitudes(n_samples, dx, gd, waviness, band, n0)
     size = amplitude.size
@@ -241,11 +284,19 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
     # the Nyquist harmonic's sign needs the last phase when it carries power
     draw = size if draw_all or amplitude[-1] != 0 else (int(used[-1]) + 1 if used.size else 0)
     inner = used[used < size - 1]
-    # the inverse FFT's 1/m (and the real part's 1/2) undone in the amplitudes
-    scaled, nyquist = amplitude[inner] * (m / 2), amplitude[-1] * (m / 2)
+    # The Nyquist harmonic cos(pi j + phi) = cos(phi) (-1)^j: its power P as a real
+    # coefficient +-sqrt(P), of variance P, as the band integral needs
+    nyquist = amplitude[-1]
+    plan = _chirp_plan(m, n_samples, int(inner[0]), int(inner[-1])) if inner.size else None
+    if plan is None:
+        # the inverse FFT's 1/m (and the real part's 1/2) undone in the amplitudes
+        scaled, columns, first = amplitude[inner] * (m / 2), size, 0
+    else:
+        (length, chi_k, kernel, chi_j), first = plan, int(inner[0])
+        scaled, columns = amplitude[inner], first + length
     out = np.empty((len(rngs), n_samples))
-    block = max(1, min(len(rngs), SYNTHESIS_BYTES // (16 * size)))
-    coef = np.zeros((block, size), dtype=complex)
+    block = max(1, min(len(rngs), SYNTHESIS_BYTES // (16 * columns)))
+    coef = np.zeros((block, columns), dtype=complex)
     phases = np.empty((block, draw))
     compiled = _compiled_phases()
     for b0 in range(0, len(rngs), block):
@@ -257,11 +308,20 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
             compiled(phases[:g], inner, scaled, coef.view(float))
         else:
             coef[:g, inner] = scaled * np.exp(1j * phases[:g, inner])
-        if nyquist != 0:
-            # The Nyquist harmonic cos(pi j + phi) = cos(phi) (-1)^j: give it its power with
-            # a real coefficient so that the variance stays the band integral.
-            coef[:g, -1] = np.where(phases[:g, -1] < np.pi, nyquist, -nyquist)
-        out[b0:b0 + g] = fft.irfft(coef[:g], n=m, axis=-1)[:, :n_samples]
+        sign = np.where(phases[:g, -1] < np.pi, nyquist, -nyquist) if nyquist != 0 else None
+        if plan is None:
+            if sign is not None:
+                coef[:g, -1] = sign * m  # the inverse FFT's 1/m undone
+            out[b0:b0 + g] = fft.irfft(coef[:g], n=m, axis=-1)[:, :n_samples]
+            continue
+        u = coef[:g, first:]  # harmonic first + p in column p
+        u[:, :chi_k.size] *= chi_k
+        spectrum = fft.fft(u, axis=-1)
+        spectrum *= kernel
+        y = fft.ifft(spectrum, axis=-1, overwrite_x=True)[:, chi_k.size - 1:][:, :n_samples]
+        out[b0:b0 + g] = y.real * chi_j.real - y.imag * chi_j.imag  # Re(y chi_j)
+        if sign is not None:
+            out[b0:b0 + g] += sign[:, None] * (1.0 - 2.0 * (np.arange(n_samples) % 2))
     return out
 
 
@@ -320,8 +380,9 @@ def iso8608_profile(length: float, dx: float, *, road_class: str | None = None,
     where ``P_k`` is the exact integral of ``Gd(n)`` over harmonic ``k``'s share
     of ``band`` (so the variance is exactly ``integral Gd dn`` over the band), and
     phases uniform on ``[0, 2 pi)``. The sum is evaluated by one inverse real FFT
-    (``O(M log M)``, no loop over harmonics); the profile is the first part of
-    one period ``M dx >= length``.
+    (``O(M log M)``, no loop over harmonics) -- or, for a road much shorter than the
+    grid's period, by a chirp z-transform of the samples needed only (the same sum to
+    rounding); the profile is the first part of one period ``M dx >= length``.
 
     Parameters
     ----------
