@@ -377,3 +377,15 @@ def test_daf_vs_speed_given_wavelengths_and_bad_input():
         vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [0.0, 20.0])
     with pytest.raises(ValueError, match="static must be one of"):
         vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [20.0], static="crawl")
+
+
+def test_seed_words_make_the_generator_of_the_list():
+    # the uint32 words are numpy's own conversion of a list of small ints: the same
+    # generator, so each sample's road is the one default_rng([seed, realisation, w]) gives
+    from vbictl.studies import _seed_words
+
+    for values in [(0, 0, 2000), (7, 2**31 - 1, 1500), (2**32 - 1, 3, 0), (2**40, 1, 2000)]:
+        a = np.random.default_rng(_seed_words(*values)).random(4)
+        b = np.random.default_rng(list(values)).random(4)
+        np.testing.assert_array_equal(a, b)
+    assert isinstance(_seed_words(2**40, 1, 2), list)

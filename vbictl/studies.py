@@ -295,8 +295,9 @@ class Scenario:
                               []).append((p, key))
         out = {}
         for (length, dx, waviness), members in groups.items():
-            seeds = [np.random.default_rng([int(p.seed), int(p.realisation),
-                                            round(1000 * waviness)]) for p, _ in members]
+            seeds = [np.random.default_rng(_seed_words(int(p.seed), int(p.realisation),
+                                                       round(1000 * waviness)))
+                     for p, _ in members]
             names = [f"ISO 8608 w={p.waviness:g} #{p.realisation}" for p, _ in members]
             # the generators are this call's own: only the phases that carry power are drawn
             raws = _iso8608_profiles(length, dx, seeds, names, gd0=1e-4, waviness=waviness,
@@ -309,6 +310,15 @@ class Scenario:
                                              [p.iri for p, _, _ in items], unit)
                 out.update(zip([key for _, key, _ in items], scaled))
         return out
+
+
+def _seed_words(*values: int):
+    """The entropy of ``default_rng(list(values))`` as numpy's uint32 words, where each
+    value is one word (the same generator; the list's conversion was a third of making
+    it, 4 of 15 us a Monte Carlo sample), else the list itself."""
+    if all(0 <= v < 2**32 for v in values):
+        return np.array(values, dtype=np.uint32)
+    return list(values)
 
 
 def _whole(name, value) -> int:
