@@ -693,6 +693,30 @@ def test_batch_members_sharing_models_equal_each_alone():
             assert together["daf"][i] == pytest.approx(alone["daf"][0], rel=1e-12)
 
 
+def test_a_batch_bounds_each_distinct_bridge_vehicle_and_speed_once(monkeypatch):
+    # a Monte Carlo's members share bridge, vehicle and speed: the default step is worked
+    # out for one of them, and the batch's step is a single crossing's (the same DAF)
+    from vbictl import simulate
+
+    bridge = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=1e5, n_modes=2)
+    truck = vb.SprungMass.from_frequency(2e4, 3.0, 0.1)
+    roads = [vb.iso8608_profile(40.0, 0.05, road_class="B", seed=k) for k in range(5)]
+    seen = []
+    original = simulate._default_step
+
+    def spy(bridge, axles, M, *rest):
+        seen.append(M.shape[0])
+        return original(bridge, axles, M, *rest)
+
+    monkeypatch.setattr(simulate, "_default_step", spy)
+    res = vb.batch_crossings(bridge, truck, roads, 20.0, bridge_start=10.0)
+    one = vb.crossing_response(bridge, truck, roads[3], 20.0, bridge_start=10.0)
+    assert res["daf"][3] == pytest.approx(one.daf(), rel=1e-12)  # the same grid
+    speeds = np.array([15.0, 20.0, 15.0, 25.0, 20.0])
+    vb.batch_crossings(bridge, truck, roads, speeds, bridge_start=10.0)
+    assert seen == [1, 3]
+
+
 @pytest.mark.parametrize("n_modes", [1, 6])
 def test_default_step_solves_few_members_and_equals_solving_all(monkeypatch, n_modes):
     # dt=None: the batch's step is the smallest speed / (50 f) of its members; members

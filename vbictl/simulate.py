@@ -234,18 +234,14 @@ def _default_step(bridge, axles, M, C, K, blocks, speeds) -> float:
     return min(best, float(np.min(steps(maybe)))) if maybe.size else best
 
 
-def _distinct_members(M, C, K, blocks, speeds) -> tuple:
-    """``(M, C, K, blocks, speeds)`` of a batch with repeated members left out (their rows
-    equal to the bit): the step of :func:`_default_step` and the largest of
-    :func:`_highest_frequencies` are the same for them, computed once a distinct member
-    (a 512-member chunk of a Monte Carlo on one bridge, vehicle and speed spent 5 ms
-    bounding 512 equal systems)."""
-    rows = np.concatenate([M, C, K, blocks.reshape(len(M), -1), speeds[:, None]], axis=1)
-    _, first = np.unique(rows, axis=0, return_index=True)
-    if first.size == len(M):
-        return M, C, K, blocks, speeds
-    first.sort()  # the members' order, whatever the rows' sort order
-    return M[first], C[first], K[first], blocks[first], speeds[first]
+def _distinct_members(b_index, v_index, speeds) -> np.ndarray:
+    """The first member of each distinct (bridge, vehicle, speed) of a batch, in order:
+    the members :func:`_default_step` and :func:`_highest_frequencies` need (a 512-member
+    chunk of a Monte Carlo on one bridge, vehicle and speed spent 5 ms bounding 512 equal
+    systems)."""
+    keys = np.column_stack([b_index, v_index, speeds.view(np.int64)])
+    _, first = np.unique(keys, axis=0, return_index=True)
+    return np.sort(first)
 
 
 def _uncoupled_radius(M, C, K, vehicle_A) -> np.ndarray:
@@ -1012,9 +1008,9 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     V = np.stack([blk[0] for blk in blocks])[v_index]
     # The shared position step serves the member that needs the finest one: its
     # default step, or the user's dt, checked against the highest frequency of all.
-    # the step depends on each member's matrices and speed only, and is the extreme over
+    # It depends on each member's bridge, vehicle and speed only, and is the extreme over
     # them: a Monte Carlo's members (one bridge, vehicle and speed) are one member here
-    once = _distinct_members(M, C, K, V, speeds)
+    once = [a[_distinct_members(b_index, v_index, speeds)] for a in (M, C, K, V, speeds)]
     if dt is None:
         h_max = _default_step(ref_b, axle_layout(ref_v), *once)
     else:
