@@ -113,6 +113,18 @@ def timed(fn, repeat=3):
     return wall, cpu, out
 
 
+def alternated(fn, baseline, rounds=5):
+    """Best CPU times of ``fn`` and ``baseline`` run in turn ``rounds`` times: the two share
+    the machine's moments (on a shared host one core's speed drifted 1.7x within minutes,
+    and a study's first run after many objects were made also pays Python's full garbage
+    collection, ~0.2 s once)."""
+    a, b = [], []
+    for _ in range(rounds):
+        a.append(timed(fn, repeat=1)[1])
+        b.append(timed(baseline, repeat=1)[1])
+    return min(a), min(b)
+
+
 def capture_problem(fn):
     """Run ``fn`` and return the EngineProblem (and run keywords) it handed the engine."""
     seen = {}
@@ -542,8 +554,8 @@ def bench_studies(quick):
         studies.monte_carlo(n, scenario, seed=1)  # the engine's problems, to rerun alone
     finally:
         _engine.run = original
-    _, c_mc, _ = timed(lambda: studies.monte_carlo(n, scenario, seed=1), repeat=2)
-    _, c_eng, _ = timed(lambda: [original(p, **kw) for p, kw in problems], repeat=2)
+    c_mc, c_eng = alternated(lambda: studies.monte_carlo(n, scenario, seed=1),
+                             lambda: [original(p, **kw) for p, kw in problems])
     # the floor of the per-seed contract (each sample is iso8608_profile of its own seed
     # sequence): the engine plus the synthesis of the realisations, phases and inverse FFTs
     from vbictl.profiles.iso8608 import _iso8608_profiles
@@ -574,13 +586,8 @@ def bench_studies(quick):
         studies.sweep(grid, scenario, show_progress=False)
     finally:
         _engine.run = original
-    # alternated, the minimum of each: the two share the machine's moments
-    c_sw, c_eng = [], []
-    for _ in range(3):
-        c_sw.append(timed(lambda: studies.sweep(grid, scenario, show_progress=False),
-                          repeat=1)[1])
-        c_eng.append(timed(lambda: [original(p, **kw) for p, kw in problems], repeat=1)[1])
-    c_sw, c_eng = min(c_sw), min(c_eng)
+    c_sw, c_eng = alternated(lambda: studies.sweep(grid, scenario, show_progress=False),
+                             lambda: [original(p, **kw) for p, kw in problems])
     rows.append(row(name=f"studies: sweep of {cells} cells x {problems[0][0].h.size} steps, "
                          "one road",
                     baseline=f"engine alone {cells / c_eng:.0f}/s", vbictl=f"{cells / c_sw:.0f}/s",
