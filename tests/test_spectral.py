@@ -166,3 +166,20 @@ def test_welch_is_scipys(window, n, nperseg, noverlap, detrend):
     got_n, got = _welch(z, 0.05, nperseg, noverlap, window, detrend)
     np.testing.assert_allclose(got_n, want_n, rtol=1e-15)
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-13 * want.max())
+
+
+@pytest.mark.parametrize("detrend", ["linear", "constant"])
+@pytest.mark.parametrize("nperseg, noverlap, samples", [(720, 360, 2881), (101, 50, 1000),
+                                                         (64, 0, 640)])
+def test_welch_at_a_few_bins_equals_the_whole_spectrums(detrend, nperseg, noverlap, samples):
+    # the bins as products of the segments with the detrended, windowed exponentials: the
+    # whole Welch spectrum's values to rounding (7e-14 seen at 720 points; 1e-12 asked),
+    # zero and Nyquist included (one-sided doubling as the spectrum's)
+    from vbictl.profiles.spectral import _welch, _welch_at_bins
+
+    rng = np.random.default_rng(3)
+    z = np.cumsum(rng.normal(size=(4, samples)), axis=1) * 1e-3
+    bins = np.array([0, 1, 2, 17, nperseg // 2 - 1, nperseg // 2])
+    _, whole = _welch(z, 0.0254, nperseg, noverlap, "hann", detrend)
+    few = _welch_at_bins(z, 0.0254, bins, nperseg, noverlap, "hann", detrend)
+    np.testing.assert_allclose(few, whole[:, bins], rtol=1e-12)

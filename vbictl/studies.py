@@ -55,7 +55,8 @@ from ._backend import resolve_backend
 from .bridges import STATIC_CONVENTIONS, SimplySupportedBeam
 from .metrics import AASHTO_IM, DAF_SENSES
 from .profiles import Profile
-from .profiles.spectral import _psd_of_rows
+from .profiles.spectral import _psd_of_rows, _welch_at_bins
+from .profiles.spectral import _segments as _welch_segments
 from .simulate import START_CONVENTIONS, batch_crossings
 from .units import ft, inch, slinch
 from .vehicles import SprungMass
@@ -434,10 +435,52 @@ def _run_chunk(scenario, cells, options) -> dict:
             out["profile_iri"][idx] = value
         f1 = {id(b): b for b, *_ in members}  # per bridge, not per cell
         f1 = {key: b.frequencies[0] for key, b in f1.items()}
-        out["critical_power"][rows] = _power_at(
-            _crossed_psds([p for p, _ in distinct.values()], lo, hi), which,
+        out["critical_power"][rows] = _critical_power(
+            [p for p, _ in distinct.values()], lo, hi, which,
             np.array([f1[id(members[i][0])] / members[i][3] for i in rows]))
     return out
+
+
+#: Most frequency bins :func:`_critical_power` computes one by one (a matrix product per
+#: bin pair, ~4 N flops a segment each) before the whole Welch spectrum (an FFT of a
+#: segment, ~2.5 N log2 N) is cheaper.
+CRITICAL_BINS = 8
+
+
+def _critical_power(profiles, lo, hi, rows, n):
+    """``_power_at(_crossed_psds(profiles, lo, hi), rows, n)``: the crossed roads' Welch
+    PSD at ``n[i]`` (cycles/m) of road ``rows[i]``, from the two bins about each ``n``
+    alone where the queries need few (a Monte Carlo: one bridge and speed, two bins), the
+    same to rounding (:func:`vbictl.profiles.spectral._welch_at_bins`)."""
+    i0, i1 = profiles[0]._index_range(lo, hi)
+    dx = profiles[0].dx
+    if i1 + 1 - i0 < 32:  # as _crossed_psds: too short a road for a PSD
+        return np.full(n.shape, np.nan)
+    nperseg, noverlap = _welch_segments(i1 + 1 - i0, dx)
+    nk = np.fft.rfftfreq(nperseg, dx)[1:]  # the positive bins, 1 on
+    ln, q = np.log(nk), np.log(n)
+    inside = (nk[0] <= n) & (n <= nk[-1]) if nk.size >= 2 else np.zeros(n.shape, bool)
+    j = np.clip(np.searchsorted(ln, q[inside], side="right") - 1, 0, nk.size - 2)
+    bins = np.unique(np.concatenate([j, j + 1])) + 1
+    if bins.size > CRITICAL_BINS:
+        return _power_at(_crossed_psds(profiles, lo, hi), rows, n)
+    roads = np.stack([profile.elevation[i0:i1 + 1] for profile in profiles])
+    pk = _welch_at_bins(roads, dx, bins, nperseg, noverlap)
+    at = np.searchsorted(bins, j + 1)  # bin j + 1 (positive bin j) in pk's columns
+    r = np.asarray(rows)[inside]
+    below, above = pk[r, at], pk[r, at + 1]
+    if not (np.all(below > 0) and np.all(above > 0)):  # zeros: _power_at's own rule
+        return _power_at(_crossed_psds(profiles, lo, hi), rows, n)
+    power = np.full(n.shape, np.nan)
+    power[inside] = _loglog(ln, j, q[inside], below, above)
+    return power
+
+
+def _loglog(ln, j, q, below, above):
+    """The value at ``log n = q`` on the line in log-log from ``(ln[j], below)`` to
+    ``(ln[j + 1], above)``, as :meth:`~vbictl.ProfileSpectrum.at` interpolates."""
+    a, b = np.log(below), np.log(above)
+    return np.exp(a + (b - a) / (ln[j + 1] - ln[j]) * (q - ln[j]))
 
 
 def _crossed_psds(profiles, lo, hi):
@@ -475,8 +518,7 @@ def _power_at(psds, rows, n: np.ndarray) -> np.ndarray:
     rows, q = np.asarray(rows)[inside], np.log(n[inside])
     ln = np.log(nk)
     j = np.clip(np.searchsorted(ln, q, side="right") - 1, 0, nk.size - 2)
-    lo, hi = np.log(pk[rows, j]), np.log(pk[rows, j + 1])
-    power[inside] = np.exp(lo + (hi - lo) / (ln[j + 1] - ln[j]) * (q - ln[j]))
+    power[inside] = _loglog(ln, j, q, pk[rows, j], pk[rows, j + 1])
     return power
 
 

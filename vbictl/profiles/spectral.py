@@ -201,8 +201,19 @@ def _psd_of_rows(z, dx, *, quantity="elevation", segment_length=None, overlap=0.
     """:func:`_psd_rows` of the rows of ``z`` (``(profiles, samples)``, ``dx`` apart)."""
     check.choice("quantity", quantity, tuple(_WEIGHT_POWER))
     check.choice("detrend", detrend, ("linear", "constant"))
+    nperseg, noverlap = _segments(z.shape[-1], dx, segment_length, overlap)
+    n, pxx = _welch(z, dx, nperseg, noverlap, window, detrend)
+    power = _WEIGHT_POWER[quantity]
+    if power:
+        pxx = pxx * (2 * np.pi * n) ** power
+    return n, pxx, quantity, {"segment_length": nperseg * dx, "window": window,
+                              "detrend": detrend}
+
+
+def _segments(n_samples, dx, segment_length=None, overlap=0.5) -> tuple[int, int]:
+    """``(nperseg, noverlap)`` of :func:`profile_psd`'s Welch estimate of ``n_samples``
+    samples ``dx`` apart (default segments: a quarter of the profile)."""
     overlap = check.in_range("overlap", overlap, 0.0, 1.0)
-    n_samples = z.shape[-1]
     if segment_length is None:
         nperseg = max(8, n_samples // 4)
     else:
@@ -215,13 +226,7 @@ def _psd_of_rows(z, dx, *, quantity="elevation", segment_length=None, overlap=0.
     nperseg = min(nperseg, n_samples)
     if n_samples < 8:
         raise ValueError(f"profile needs at least 8 samples for a PSD, got {n_samples}")
-    noverlap = min(round(overlap * nperseg), nperseg - 1)
-    n, pxx = _welch(z, dx, nperseg, noverlap, window, detrend)
-    power = _WEIGHT_POWER[quantity]
-    if power:
-        pxx = pxx * (2 * np.pi * n) ** power
-    return n, pxx, quantity, {"segment_length": nperseg * dx, "window": window,
-                              "detrend": detrend}
+    return nperseg, min(round(overlap * nperseg), nperseg - 1)
 
 
 #: Bytes of segments :func:`_welch` detrends, windows and transforms in one block of rows.
@@ -259,6 +264,43 @@ def _welch(z, dx, nperseg, noverlap, window, detrend):
     pxx *= dx / (win @ win)
     pxx[:, 1:(nperseg + 1) // 2] *= 2.0  # one-sided: all but zero and Nyquist
     return np.fft.rfftfreq(nperseg, dx), pxx.reshape(z.shape[:-1] + pxx.shape[-1:])
+
+
+def _welch_at_bins(z, dx, bins, nperseg, noverlap, window="hann", detrend="linear"):
+    """``_welch(z, ...)[1][:, bins]`` -- Welch's density of each row of ``z`` at the
+    frequency bins ``bins`` only -- equal to it to rounding.
+
+    Detrending, windowing and the DFT are linear in a segment ``s``: bin ``b`` of the
+    detrended, windowed segment is ``s . beta_b`` with ``beta_b = w e_b - (sum w e_b) / N -
+    (sum t w e_b) t / (t . t)`` (``e_b`` the DFT's exponentials, ``t`` centred, so the
+    least-squares line's slope is ``s . t / t . t``). A few bins are then one matrix
+    product of the segments with ``2 len(bins)`` columns: a study's critical power needs
+    two bins of each road, for which the 7 segments' FFTs were 40 of ~360 us a Monte
+    Carlo sample.
+    """
+    step = nperseg - noverlap
+    n_seg = 1 + (z.shape[-1] - nperseg) // step
+    t = np.arange(nperseg) - 0.5 * (nperseg - 1)
+    win = signal.get_window(window, nperseg)
+    bins = np.asarray(bins, dtype=np.int64)
+    # the exponent's product reduced modulo N in integers: exact angles at any bin
+    turns = (np.arange(nperseg)[:, None] * bins) % nperseg
+    we = win[:, None] * np.exp(-2j * np.pi * turns / nperseg)  # (N, bins)
+    beta = we - we.sum(axis=0) / nperseg
+    if detrend == "linear":
+        beta -= np.outer(t, (t @ we) / (t @ t))
+    basis = np.concatenate([beta.real, beta.imag], axis=1)  # (N, 2 bins)
+    rows = z.reshape(-1, z.shape[-1])
+    out = np.empty((rows.shape[0], bins.size))
+    block = max(1, WELCH_BLOCK_BYTES // (8 * n_seg * nperseg))
+    for b0 in range(0, rows.shape[0], block):
+        part = rows[b0:b0 + block]
+        seg = np.lib.stride_tricks.sliding_window_view(part, nperseg, axis=-1)[:, ::step, :]
+        x = np.ascontiguousarray(seg[:, :n_seg, :]) @ basis  # (rows, segments, 2 bins)
+        out[b0:b0 + block] = (x[..., :bins.size] ** 2 + x[..., bins.size:] ** 2).mean(axis=-2)
+    out *= dx / (win @ win)
+    out[:, (bins > 0) & (bins < (nperseg + 1) // 2)] *= 2.0  # one-sided, as _welch
+    return out.reshape(z.shape[:-1] + (bins.size,))
 
 
 def octave_bands(spectrum: ProfileSpectrum, fraction: float = 1.0,
