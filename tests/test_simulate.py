@@ -545,6 +545,49 @@ def test_batch_of_own_profiles_runs_in_groups_with_the_same_results(monkeypatch,
         np.testing.assert_array_equal(grouped[key], whole[key])
 
 
+def test_a_kernel_reads_each_members_road_samples_as_the_tables(monkeypatch):
+    # profiles on one sample grid reach the generated kernel as their samples (it
+    # interpolates at the stage points itself, outside its fast-math, so the values are
+    # the tables'): the results of the kernel reading tables and of the numpy engine to
+    # rounding (two compiled kernels order their sums as they will: 2e-16 seen); profiles
+    # on several grids, or a kernel that reads tables (numpy, the generic kernels), get
+    # the tables
+    pytest.importorskip("numba")
+    from vbictl import _crossing, _engine_numba
+
+    b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4, n_modes=2)
+    truck = vb.SprungMass.from_frequency(1e4, 3.0, 0.1)
+    roads = [vb.iso8608_profile(30.0, 0.1, road_class="B", seed=k) for k in range(6)]
+    layouts = []
+    original = _engine_numba._layout
+
+    def spy(P, lanes=None):
+        key = original(P, lanes)
+        layouts.append(key[5])
+        return key
+
+    monkeypatch.setattr(_engine_numba, "_layout", spy)
+
+    def run(backend, roads=roads):
+        return vb.batch_crossings(b, truck, roads, np.full(len(roads), 20.0), bridge_start=5.0,
+                                  backend=backend)
+
+    samples = run("numba")
+    assert layouts == [_engine_numba.ROAD_SAMPLES]
+    monkeypatch.setattr(vb.simulate, "road_samples", lambda *args, **kwargs: None)
+    tables = run("numba")
+    assert layouts[-1] == 1
+    numpy = run("numpy")
+    for key in ("daf", "max_contact_force", "min_contact_force", "final_state"):
+        np.testing.assert_allclose(samples[key], tables[key], rtol=1e-13, atol=1e-16)
+        np.testing.assert_allclose(samples[key], numpy[key], rtol=1e-12, atol=1e-15)
+    monkeypatch.undo()
+    shifted = roads[:3] + [r.shift(-0.05) for r in roads[3:]]  # two grids: tables
+    assert _crossing.road_samples(shifted, np.zeros((3, 2)), (np.zeros(1), np.ones(1))) is None
+    np.testing.assert_allclose(run("numba", shifted)["daf"], run("numpy", shifted)["daf"],
+                               rtol=1e-12)
+
+
 def test_lift_off_warns_once_per_call():
     # One summary per call, however many crossings it runs: a sequence of 30 bouncing
     # events, a batch, the decoupled method's two runs, a calibration's search.

@@ -231,6 +231,55 @@ def member_tables(profiles, xs, axles, backend="numpy"):
     return np.swapaxes(r, -1, -2), np.swapaxes(g, -1, -2)
 
 
+@dataclass
+class RoadSamples:
+    """Each member's own road as its samples, for the generated kernels to interpolate at
+    the stage points themselves (:func:`road_samples`): the tables of
+    :func:`member_tables` are 48 bytes a node and axle a member (140 kB at 2,880 steps
+    and 3 axles), written once and read once a crossing -- a Monte Carlo sample's fill was
+    35 us and its crossing 20 us slower than on a shared road. The samples are 16 bytes a
+    sample. :meth:`tables` makes the tables for the kernels that read them."""
+
+    # a member's row each: a kernel lane reads its own member's samples in order (members
+    # last, the rows' transposition cost more than the tables' fill)
+    elevation: np.ndarray  # (B, samples): the members' elevations
+    slope: np.ndarray      # (B, samples - 1): (e[k + 1] - e[k]) / dx, as slope_at forms it
+    k: np.ndarray          # (3, S, na) int64: each stage point's sample interval
+    frac: np.ndarray       # (3, S, na): its fraction of the way along it
+    ratio: np.ndarray      # (na,): each axle's speed ratio
+    profiles: list         # what the tables are made from (member_tables)
+    xs: np.ndarray
+    axles: tuple
+    backend: str
+
+    def tables(self):
+        """``(r, g)``, :func:`member_tables` of the members' profiles."""
+        return member_tables(self.profiles, self.xs, self.axles, backend=self.backend)
+
+
+def road_samples(profiles, xs, axles, backend="numpy") -> RoadSamples | None:
+    """:class:`RoadSamples` of members whose profiles share one sample grid (a Monte
+    Carlo's realisations), or None (a smooth road among them, or several grids): their
+    tables then. The intervals and fractions are :func:`member_tables`' own, and the
+    slopes its ``rise / dx``, so ``r = e[k] + frac (e[k + 1] - e[k])`` and
+    ``g = slope[k] ratio`` are the tables' values (to rounding where a kernel fuses the
+    product and the sum)."""
+    if any(p is None for p in profiles) or len({(p.start, p.dx, len(p)) for p in profiles}) > 1:
+        return None
+    off, rho = axles
+    axle = rho * xs[..., None] - off  # (3, S, na)
+    first = profiles[0]
+    k, frac = first._interval(axle, "elevation_at")
+    k0, k1 = int(k.min()), int(k.max()) + 2  # only the samples the points read
+    e = np.stack([p.elevation[k0:k1] for p in profiles])
+    slope = np.diff(e, axis=1)
+    slope /= first.dx
+    return RoadSamples(e, slope, np.ascontiguousarray(k - k0, dtype=np.int64),
+                       np.ascontiguousarray(frac, dtype=float),
+                       np.ascontiguousarray(rho, dtype=float), list(profiles), xs, axles,
+                       backend)
+
+
 def _compiled_fill(backend):
     """:func:`vbictl._tables_numba.fill` when ``backend`` runs numba and, for ``"auto"``,
     it is compiled (else it starts compiling in the background); None: fill with numpy."""

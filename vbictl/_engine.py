@@ -50,8 +50,8 @@ class EngineProblem:
     h: np.ndarray          # (S,) position steps (m)
     phi: np.ndarray        # (3, S, na, n) mode shapes at the axles
     dphi: np.ndarray       # (3, S, na, n) their slopes d phi / ds
-    r: np.ndarray          # (3, S, Bp, na) profile elevation at the axles, Bp in {1, B}
-    g: np.ndarray          # (3, S, Bp, na) profile slope at the axles
+    r: np.ndarray | None   # (3, S, Bp, na) profile elevation at the axles, Bp in {1, B}
+    g: np.ndarray | None   # (3, S, Bp, na) profile slope at the axles (None: from road)
     phi_out: np.ndarray    # (n_out, n) shapes at the output points
     M: np.ndarray          # (B, n)
     C: np.ndarray          # (B, n)
@@ -61,6 +61,16 @@ class EngineProblem:
     accel: np.ndarray      # (B, n_acc, nv + 2 na): body accelerations
     W: np.ndarray          # (B, na) static axle loads (N)
     y0: np.ndarray         # (B, 2 n + nv)
+    #: each member's road as samples (:class:`vbictl._crossing.RoadSamples`), which the
+    #: generated kernels interpolate themselves; ``r`` and ``g`` are then made from it
+    #: when another kernel asks (:meth:`tables`)
+    road: object = None
+
+    def tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(r, g)``, made from :attr:`road` on the first call that needs them."""
+        if self.r is None:
+            self.r, self.g = self.road.tables()
+        return self.r, self.g
 
 
 def _stage(P: EngineProblem, y, stage: int, k: int):
@@ -69,7 +79,8 @@ def _stage(P: EngineProblem, y, stage: int, k: int):
     na = P.W.shape[1]
     q, qd, xv = y[:, :n], y[:, n:2 * n], y[:, 2 * n:]
     phi, dphi = P.phi[stage, k], P.dphi[stage, k]
-    zc, zcd = contact_kinematics(P.r[stage, k], P.g[stage, k], phi, dphi, q, qd,
+    r, g = P.tables()
+    zc, zcd = contact_kinematics(r[stage, k], g[stage, k], phi, dphi, q, qd,
                                  P.speed[:, None])
     u = np.concatenate([xv, zc, zcd], axis=1)
     vf = np.einsum("bij,bj->bi", P.vehicle, u)

@@ -887,7 +887,7 @@ def _continuous(P) -> np.ndarray:
     ``k - 1``'s stage-2 ones exactly, so that the left limits at node ``k`` are the first
     RK4 stage of step ``k`` (false for the first step)."""
     same = np.ones(P.h.size - 1, dtype=np.bool_)
-    for t in (P.phi, P.dphi, P.r, P.g):
+    for t in (P.phi, P.dphi, *P.tables()):
         same &= np.all((t[2, :-1] == t[0, 1:]).reshape(same.size, -1), axis=1)
     return np.concatenate([[False], same])
 
@@ -925,7 +925,7 @@ def _generic_call(P, full: bool, window, lanes: int = 1):
     M = padded(P.M)
     modal = (1.0 / M, padded(P.C) / M, padded(P.K) / M)
     # the profile tables with the members last
-    r, g = (np.swapaxes(padded(a, 2), 2, 3) for a in (P.r, P.g))
+    r, g = (np.swapaxes(padded(a, 2), 2, 3) for a in P.tables())
     tables = (P.phi, P.dphi, _on_span(P))
     if lanes == 1:
         vehicle, accel = _compressed(padded(P.vehicle)), _compressed(padded(P.accel))
@@ -948,7 +948,7 @@ def _generic_call(P, full: bool, window, lanes: int = 1):
         # the bytes of a step's tables that every group reads: the shapes, slopes and
         # flags, and a shared profile (a profile per member is read once whatever the order)
         shared = 16 * tables[0][0].size + tables[2][0].size + (16 * 3 * na if P.r.shape[2] == 1
-                                                               else 0)
+                                                               else 0)  # P.r made above
         records = (window, _empty_lines(together * lanes * rows[-1]),
                    np.zeros(max(na, 1), dtype=np.uint64), _lanes_chunk(S, shared))
     phi, dphi, on = (np.ascontiguousarray(a, dtype=a.dtype if a.dtype == bool else float)
@@ -995,6 +995,9 @@ def run_lanes(P, window) -> dict:
 # coupling terms (phi = phi' = 0 there exactly, so the result is unchanged).
 
 _SPECIAL = {}
+#: The road of a generated kernel's key (its sixth entry) given as the members' samples
+#: (:class:`vbictl._crossing.RoadSamples`): 0 is one shared table, 1 a table per member.
+ROAD_SAMPLES = 2
 #: Largest n_modes * n_axles written out; beyond it the generic kernel runs.
 SPECIAL_MAX_TERMS = 40
 #: Members advanced together by one generated kernel: independent chains of
@@ -1013,6 +1016,7 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
     linear in the number of vehicles).
     """
     nx, nu, nr = 2 * n + nv, nv + 2 * na, nv + na
+    samples = per_member_profile == ROAD_SAMPLES
 
     def dot(prefix, x, terms, pattern):
         """``sum_c {prefix}{c}{x} * terms[c]`` over the pattern's non-zero entries."""
@@ -1028,8 +1032,11 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
         # zc, zd: mirrors contact_kinematics in _crossing.py (tests/test_crossing.py
         # evaluates these lines against it)
         for i in range(na):
-            r = f"R[{s}, k, {i}, b{x}]" if per_member_profile else f"r{s}_{i}"
-            g = f"G[{s}, k, {i}, b{x}]" if per_member_profile else f"g{s}_{i}"
+            if samples:  # interpolated at the step's start (road_lines)
+                r, g = f"r{s}_{i}{x}", f"g{s}_{i}{x}"
+            else:
+                r = f"R[{s}, k, {i}, b{x}]" if per_member_profile else f"r{s}_{i}"
+                g = f"G[{s}, k, {i}, b{x}]" if per_member_profile else f"g{s}_{i}"
             zc, zcd, zqd = [r], [g], []
             if coupled:
                 zc += [f"p{s}_{i}_{j} * {Y[j]}" for j in range(n)]
@@ -1081,10 +1088,23 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
             out += [f"amax{a}{x} = max(amax{a}{x}, abs({acc}))"]
         return out
 
+    def road_lines(x, stages=(0, 1, 2)):
+        """A member's road at the step's stage points, from its samples: the elevation
+        ``e[k] + frac (e[k+1] - e[k])`` and rate ``slope[k] ratio``, as member_tables."""
+        if not samples:
+            return []
+        out = []
+        for s in stages:
+            for i in range(na):
+                kk = f"ki{s}_{i}"
+                out += [f"r{s}_{i}{x}, g{s}_{i}{x} = road_at(R[b{x}, {kk}], R[b{x}, {kk} + 1], "
+                        f"G[b{x}, {kk}], fr{s}_{i}, qr{i})"]
+        return out
+
     def step(coupled, x):
         Y = [f"y{c}{x}" for c in range(nx)]
         st, u = stage(0, Y, coupled, "1", x)
-        out = st + note(x, u) + [f"dt{x} = hk / sp{x}"]
+        out = road_lines(x) + st + note(x, u) + [f"dt{x} = hk / sp{x}"]
         for t, s, frac, prev in (("2", 1, "0.5 * ", "1"), ("3", 1, "0.5 * ", "2"),
                                  ("4", 2, "", "3")):
             Ys = [f"(y{c}{x} + {frac}dt{x} * d{prev}_{c}{x})" for c in range(nx)]
@@ -1100,7 +1120,9 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
               ["off = 0.0 if window[S] else 1e300"]
         for s in range(3):
             for i in range(na):
-                if not per_member_profile:
+                if samples:
+                    out += [f"ki{s}_{i} = KI[{s}, {kk}, {i}]", f"fr{s}_{i} = FR[{s}, {kk}, {i}]"]
+                elif not per_member_profile:
                     out += [f"r{s}_{i} = R[{s}, {kk}, {i}, 0]", f"g{s}_{i} = G[{s}, {kk}, {i}, 0]"]
                 for j in range(n):
                     out += [f"p{s}_{i}_{j} = PHI[{s}, {kk}, {i}, {j}]",
@@ -1117,10 +1139,14 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
                + [("clmax", i, "cl_max") for i in range(na)]
                + [("clmin", i, "cl_min") for i in range(na)]
                + [("almax", a, "al_max") for a in range(n_acc)])
+    # with the road as samples, R and G are the members' elevations and slopes (B,
+    # samples), and KI, FR, QR where the stage points lie: (3, S, na) intervals and fractions,
+    # the axles' speed ratios
     lines = ["def kernel(h, PHI, DPHI, R, G, phi_out, Minv, CM, KM, spd, V, A, W, y, window,",
              "           coupled, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, cl_max,",
-             "           cl_min, al_max):",
+             "           cl_min, al_max" + (", KI, FR, QR):" if samples else "):"),
              "    S = h.size"]
+    lines += [f"    qr{i} = QR[{i}]" for i in range(na) if samples]
     lines += [f"    po{o}_{j} = phi_out[{o}, {j}]" for o in range(n_out) for j in range(n)]
     lines += [f"    for b0 in range(0, y.shape[1], {lanes}):"]
     load = []
@@ -1149,9 +1175,18 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
     for lane in range(lanes):
         x = f"_{lane}"
         st, u = stage(2, [f"y{c}{x}" for c in range(nx)], True, "1", x)
-        lines += ["        " + ln for ln in st + note(x, u)]
+        lines += ["        " + ln for ln in road_lines(x, (2,)) + st + note(x, u)]
         lines += [f"        y[{c}, b{x}] = y{c}{x}" for c in range(nx)]
         lines += [f"        {arr}[{idx}, b{x}] = {nm}{idx}{x}" for nm, idx, arr in summary]
+    if samples:
+        # Without fast-math: in the kernel's own arithmetic, reassociation and fused
+        # products rounded these values by where a lane sat in the batch (a member's DAF
+        # changed in its 16th digit with the batch's size). Here they are the tables'
+        # values, bit for bit, leaves of the kernel's sums. LLVM inlines the function; the
+        # flags are the instructions' own.
+        lines += ["", "", "@njit(cache=True, nogil=True, error_model='numpy', fastmath=False)",
+                  "def road_at(e0, e1, slope, frac, ratio):",
+                  "    return e0 + frac * (e1 - e0), slope * ratio"]
     return "\n".join(lines) + "\n"
 
 
@@ -1237,7 +1272,9 @@ def _layout(P, lanes=None) -> tuple:
     def pattern(a):
         return tuple(tuple(bool(v) for v in row) for row in np.any(np.asarray(a) != 0, axis=0))
 
-    return (n, nv, na, P.phi_out.shape[0], P.accel.shape[1], P.r.shape[2] > 1,
+    # the road: 0 shared (one table row), 1 a table per member, 2 a member's samples
+    road = ROAD_SAMPLES if P.road is not None else int(P.r.shape[2] > 1)
+    return (n, nv, na, P.phi_out.shape[0], P.accel.shape[1], road,
             _lanes(n, nv, na) if lanes is None else lanes, pattern(P.vehicle), pattern(P.accel))
 
 
@@ -1262,7 +1299,12 @@ def _special_call(P, window, key):
     extremes = summary_extremes(P, Bpad, rows_first=True)
     window = np.ones(S + 1, dtype=np.bool_) if window is None else np.asarray(window, bool)
     coupled = np.any(P.phi != 0, axis=(0, 2, 3)) | np.any(P.dphi != 0, axis=(0, 2, 3))
-    if per_member:
+    road = ()
+    if per_member == ROAD_SAMPLES:  # the members' samples, a row each, and the points
+        R, G = ((a if Bpad == B else np.take(a, take, axis=0))
+                for a in (P.road.elevation, P.road.slope))
+        road = (P.road.k, P.road.frac, P.road.ratio)
+    elif per_member:
         R, G = batch_last(P.r, 2), batch_last(P.g, 2)  # (3, S, na, Bpad)
     else:
         R = np.ascontiguousarray(np.swapaxes(P.r, 2, 3), dtype=float)
@@ -1274,7 +1316,7 @@ def _special_call(P, window, key):
             np.ascontiguousarray(P.phi_out, dtype=float), batch_last(1.0 / M),
             batch_last(P.C / M), batch_last(P.K / M), batch_last(P.speed),
             batch_last(P.vehicle), batch_last(P.accel), batch_last(P.W), y, window, coupled,
-            *extremes.values())
+            *extremes.values(), *road)
 
     def finish():  # the padding members are dropped
         return {**{k: v[:, :B].T for k, v in extremes.items()}, "final_state": y[:, :B].T}
@@ -1429,9 +1471,16 @@ def _dummy_problem(key=None):
     accel = np.array(apat, float) if apat is not None else np.ones((n_acc, nv + 2 * na))
     Bp = B if per_member else 1
     table = np.full((3, S, na, n), 0.5)
+    road, r = None, np.zeros((3, S, Bp, na))
+    if per_member == ROAD_SAMPLES:  # two samples a member, every stage point on the first
+        from ._crossing import RoadSamples
+
+        road, r = RoadSamples(np.zeros((B, 2)), np.zeros((B, 1)),
+                              np.zeros((3, S, na), dtype=np.int64), np.zeros((3, S, na)),
+                              np.ones(na), [], None, None, "numpy"), None
     return EngineProblem(
-        h=np.full(S, 0.1), phi=table, dphi=table, r=np.zeros((3, S, Bp, na)),
-        g=np.zeros((3, S, Bp, na)), phi_out=np.ones((n_out, n)), M=np.ones((B, n)),
+        h=np.full(S, 0.1), phi=table, dphi=table, r=r, g=r, road=road,
+        phi_out=np.ones((n_out, n)), M=np.ones((B, n)),
         C=np.zeros((B, n)), K=np.ones((B, n)), speed=np.ones(B),
         vehicle=np.broadcast_to(-1e-3 * vehicle, (B,) + vehicle.shape).copy(),
         accel=np.broadcast_to(accel, (B,) + accel.shape).copy(), W=np.ones((B, na)),
@@ -1467,7 +1516,7 @@ def common_specs() -> list[tuple[str, dict]]:
 
         block, acc = vehicle_block(lm)
         for n in ((1, 2, 3) if isinstance(vehicle, SprungMass) else (1,)):
-            for per_member in (False, True):
+            for per_member in (0, ROAD_SAMPLES):  # a Monte Carlo's roads: one sample grid
                 P = _dummy_problem((n, nv, na, 1, acc.shape[0], per_member, 1, None, None))
                 P.vehicle = np.broadcast_to(block, P.vehicle.shape[:1] + block.shape).copy()
                 P.accel = np.broadcast_to(acc, P.accel.shape[:1] + acc.shape).copy()

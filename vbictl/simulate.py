@@ -45,6 +45,7 @@ from ._crossing import (
     left_limits,
     member_tables,
     profile_tables,
+    road_samples,
     signal_labels,
     start_vector,
     travel_end,
@@ -1080,14 +1081,17 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     outs = []
     for b0 in range(0, B, step):
         sl = slice(b0, b0 + step)
+        road = None
         if shared_profile:
             r, g = shared[0][:, :, None], shared[1][:, :, None]
-        else:
-            r, g = member_tables(profile_list[sl], xs, axles, backend=backend)
+        else:  # the samples where the kernel reads them itself, else the tables
+            road = road_samples(profile_list[sl], xs, axles, backend=backend)
+            r, g = (None, None) if road is not None else member_tables(
+                profile_list[sl], xs, axles, backend=backend)
         problem = _engine.EngineProblem(
             h=np.diff(x), phi=phi, dphi=dphi, r=r, g=g, phi_out=ref_b.output_shapes(pts),
             M=M[sl], C=C[sl], K=K[sl], speed=speeds[sl], vehicle=V[sl], accel=accel[sl],
-            W=W[sl], y0=y0[sl])
+            W=W[sl], y0=y0[sl], road=road)
         outs.append(_engine.run(problem, record="summary", window=mask, backend=backend))
     out = outs[0] if len(outs) == 1 else {k: np.concatenate([o[k] for o in outs], axis=0)
                                           for k in outs[0]}
