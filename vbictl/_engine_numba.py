@@ -947,8 +947,8 @@ def _generic_call(P, full: bool, window, lanes: int = 1):
         together = min(Bpad // lanes, max(1, LANES_BLOCK_BYTES // (8 * lanes * rows[-1])))
         # the bytes of a step's tables that every group reads: the shapes, slopes and
         # flags, and a shared profile (a profile per member is read once whatever the order)
-        shared = 16 * tables[0][0].size + tables[2][0].size + (16 * 3 * na if P.r.shape[2] == 1
-                                                               else 0)  # P.r made above
+        shared = 16 * tables[0][0].size + tables[2][0].size + (
+            16 * 3 * na if P.tables()[0].shape[2] == 1 else 0)
         records = (window, _empty_lines(together * lanes * rows[-1]),
                    np.zeros(max(na, 1), dtype=np.uint64), _lanes_chunk(S, shared))
     phi, dphi, on = (np.ascontiguousarray(a, dtype=a.dtype if a.dtype == bool else float)
@@ -1010,10 +1010,11 @@ LANES = 4
 def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
     """Python source of the kernel for one layout (see the section comment).
 
-    ``vpat``, ``apat``: which entries of the vehicle and acceleration blocks are
-    non-zero for some member; the others are left out of the written-out sums
-    (a group of vehicles has a block-diagonal model, so this keeps the cost
-    linear in the number of vehicles).
+    ``per_member_profile``: the road as one table shared by the batch (0), a table per
+    member (1) or the members' samples (:data:`ROAD_SAMPLES`). ``vpat``, ``apat``: which
+    entries of the vehicle and acceleration blocks are non-zero for some member; the
+    others are left out of the written-out sums (a group of vehicles has a
+    block-diagonal model, so this keeps the cost linear in the number of vehicles).
     """
     nx, nu, nr = 2 * n + nv, nv + 2 * na, nv + na
     samples = per_member_profile == ROAD_SAMPLES

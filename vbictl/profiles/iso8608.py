@@ -244,9 +244,9 @@ def _chirp_plan(m, n_samples, k_lo, k_hi):
     """
     size = k_hi - k_lo + 1
     length = fft.next_fast_len(n_samples + size - 1, real=True)  # 2^a 3^b 5^c points
-    # 2 complex FFTs of L points (and the products) against a real one of m, in units of
-    # points x log2(points): measured, the chirp transform is faster below ~4 / 5.5 of
-    # 4 L log L / (m log m) (13 % faster a realisation at 0.59, even at 0.84, slower at 0.97)
+    # two complex FFTs of L points and the products against one real FFT of m points:
+    # measured a realisation (phases included) at rho = 4 L log L / (m log m), 13 %
+    # faster at rho = 0.59, even at 0.84, 20 % slower at 0.97; taken below rho = 0.73
     if 5.5 * length * np.log2(length) >= m * np.log2(m):
         return None
 
