@@ -1064,9 +1064,10 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     mask = _window_mask(x - bridge_start, window, ref_b.length)
     if not mask.any():  # as CrossingResponse.daf: a DAF over no time point is undefined
         raise ValueError(f"window {window!r} contains no time point of these crossings")
-    # Members with their own profiles carry their own tables (r and g at three stages:
-    # 48 bytes per node and axle, 240 KB a member at 5,000 nodes): they run in groups
-    # whose tables stay within TABLE_BYTES, so memory does not grow with the batch.
+    # Members with their own profiles carry their own roads: tables (r and g at three
+    # stages: 48 bytes per node and axle, 240 KB a member at 5,000 nodes) or, on one
+    # sample grid, their samples, from which a kernel reading tables makes them: they run
+    # in groups whose tables stay within TABLE_BYTES, so memory does not grow with the batch.
     if shared_profile:
         shared = profile_tables(profile_list[0], xs, axles)
         step = B
