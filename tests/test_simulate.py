@@ -555,7 +555,7 @@ def test_a_kernel_reads_each_members_road_samples_as_the_tables(monkeypatch):
     pytest.importorskip("numba")
     from vbictl import _crossing, _engine_numba
 
-    b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4, n_modes=2)
+    b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=4e4)  # as the groups test
     truck = vb.SprungMass.from_frequency(1e4, 3.0, 0.1)
     roads = [vb.iso8608_profile(30.0, 0.1, road_class="B", seed=k) for k in range(6)]
     layouts = []
