@@ -391,12 +391,17 @@ def test_seed_words_make_the_generator_of_the_list():
     assert isinstance(_seed_words(2**40, 1, 2), list)
 
 
-def test_critical_power_from_two_bins_equals_the_whole_spectrums():
+def test_critical_power_from_two_bins_equals_the_whole_spectrums(monkeypatch):
     # a Monte Carlo's critical power reads two Welch bins of each road: the look-up of the
     # whole spectra to rounding (1e-12), with NaN outside the band; more bins than
     # CRITICAL_BINS, or a zero among the two, take the whole spectra (the same numbers)
+    from vbictl import studies
     from vbictl.studies import _critical_power, _crossed_psds, _power_at
 
+    bins = []
+    original = studies._welch_at_bins
+    monkeypatch.setattr(studies, "_welch_at_bins",
+                        lambda z, dx, b, *a: bins.append(len(b)) or original(z, dx, b, *a))
     roads = [vb.iso8608_profile(75.0, 0.0254, road_class="B", seed=k) for k in range(6)]
     rows = np.array([0, 1, 2, 3, 4, 5, 2, 0])
     for n in (np.full(8, 0.2), np.array([0.2, 0.2, 0.21, 0.2, 0.5, 0.2, 1e-3, 30.0]),
@@ -405,6 +410,7 @@ def test_critical_power_from_two_bins_equals_the_whole_spectrums():
         got = _critical_power(roads, 0.0, 73.0, rows, n)
         np.testing.assert_allclose(got, want, rtol=1e-12)
         assert np.array_equal(np.isnan(got), np.isnan(want))
+    assert bins[0] == 2 and 2 < bins[1] <= studies.CRITICAL_BINS and len(bins) == 2
     flat = [vb.Profile(np.zeros(len(roads[0])), 0.0254)] + roads[1:]
     want = _power_at(_crossed_psds(flat, 0.0, 73.0), rows, np.full(8, 0.2))
     got = _critical_power(flat, 0.0, 73.0, rows, np.full(8, 0.2))

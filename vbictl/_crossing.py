@@ -177,6 +177,17 @@ def profile_tables(profile, xs, axles):
     return profile.elevation_at(axle), rho * profile.slope_at(axle)
 
 
+def _stage_intervals(profile, xs, axles):
+    """``(k, frac, k0, k1)``: the sample interval of each axle at each stage point
+    (``xs.shape + (na,)``, counted from sample ``k0``) and its fraction of the way along
+    it, and ``k0:k1``, the samples the points read (the start's one point: two, not the
+    road): the same for every profile on ``profile``'s sample grid."""
+    off, rho = axles
+    k, frac = profile._interval(rho * xs[..., None] - off, "elevation_at")
+    k0, k1 = int(k.min()), int(k.max()) + 2
+    return k - k0, frac, k0, k1
+
+
 def member_tables(profiles, xs, axles, backend="numpy"):
     """``(r, g)``, ``xs.shape + (members, na)``: :func:`profile_tables` of each member's
     own profile. Profiles on one sample grid (start, spacing, length: a Monte Carlo's
@@ -200,17 +211,14 @@ def member_tables(profiles, xs, axles, backend="numpy"):
     for i, p in enumerate(profiles):
         if p is not None:  # a smooth road: zeros
             groups.setdefault((p.start, p.dx, len(p)), []).append(i)
-    axle = rho * xs[..., None] - off  # (3, S, na)
-    ratio = np.broadcast_to(rho, axle.shape).reshape(-1)  # each stage point's axle's
+    ratio = np.broadcast_to(rho, xs.shape + rho.shape).reshape(-1)  # each point's axle's
     r_rows, g_rows = r.reshape(-1, r.shape[-1]), g.reshape(-1, g.shape[-1])
     block = max(1, 2 ** 15 // max(1, len(profiles)))
     fill = _compiled_fill(backend) if groups else None
     for idx in groups.values():
         first = profiles[idx[0]]
-        k, frac = first._interval(axle, "elevation_at")
-        # only the samples the points read (the start's one point: two, not the road)
-        k0, k1 = int(k.min()), int(k.max()) + 2
-        k, frac = k.reshape(-1) - k0, frac.reshape(-1)
+        k, frac, k0, k1 = _stage_intervals(first, xs, axles)
+        k, frac = k.reshape(-1), frac.reshape(-1)
         if fill is not None:
             fill(np.stack([profiles[i].elevation[k0:k1] for i in idx]), k, frac, ratio,
                  float(first.dx), np.asarray(idx, dtype=np.int64), r_rows, g_rows)
@@ -266,17 +274,13 @@ def road_samples(profiles, xs, axles, backend="numpy") -> RoadSamples | None:
     product and the sum)."""
     if any(p is None for p in profiles) or len({(p.start, p.dx, len(p)) for p in profiles}) > 1:
         return None
-    off, rho = axles
-    axle = rho * xs[..., None] - off  # (3, S, na)
-    first = profiles[0]
-    k, frac = first._interval(axle, "elevation_at")
-    k0, k1 = int(k.min()), int(k.max()) + 2  # only the samples the points read
+    k, frac, k0, k1 = _stage_intervals(profiles[0], xs, axles)
     e = np.stack([p.elevation[k0:k1] for p in profiles])
     slope = np.diff(e, axis=1)
-    slope /= first.dx
-    return RoadSamples(e, slope, np.ascontiguousarray(k - k0, dtype=np.int64),
+    slope /= profiles[0].dx
+    return RoadSamples(e, slope, np.ascontiguousarray(k, dtype=np.int64),
                        np.ascontiguousarray(frac, dtype=float),
-                       np.ascontiguousarray(rho, dtype=float), list(profiles), xs, axles,
+                       np.ascontiguousarray(axles[1], dtype=float), list(profiles), xs, axles,
                        backend)
 
 

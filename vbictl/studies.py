@@ -452,28 +452,33 @@ def _critical_power(profiles, lo, hi, rows, n):
     PSD at ``n[i]`` (cycles/m) of road ``rows[i]``, from the two bins about each ``n``
     alone where the queries need few (a Monte Carlo: one bridge and speed, two bins), the
     same to rounding (:func:`vbictl.profiles.spectral._welch_at_bins`)."""
-    i0, i1 = profiles[0]._index_range(lo, hi)
-    dx = profiles[0].dx
-    if i1 + 1 - i0 < 32:  # as _crossed_psds: too short a road for a PSD
+    roads = _crossed_roads(profiles, lo, hi)
+    if roads is None:
         return np.full(n.shape, np.nan)
-    nperseg, noverlap = _welch_segments(i1 + 1 - i0, dx)
+    dx = profiles[0].dx
+    nperseg, noverlap = _welch_segments(roads.shape[1], dx)
     nk = np.fft.rfftfreq(nperseg, dx)[1:]  # the positive bins, 1 on
-    ln, q = np.log(nk), np.log(n)
-    inside = (nk[0] <= n) & (n <= nk[-1]) if nk.size >= 2 else np.zeros(n.shape, bool)
-    j = np.clip(np.searchsorted(ln, q[inside], side="right") - 1, 0, nk.size - 2)
+    inside, ln, q, j = _bracket(nk, n)
     bins = np.unique(np.concatenate([j, j + 1])) + 1
-    if bins.size > CRITICAL_BINS:
-        return _power_at(_crossed_psds(profiles, lo, hi), rows, n)
-    roads = np.stack([profile.elevation[i0:i1 + 1] for profile in profiles])
-    pk = _welch_at_bins(roads, dx, bins, nperseg, noverlap)
-    at = np.searchsorted(bins, j + 1)  # bin j + 1 (positive bin j) in pk's columns
-    r = np.asarray(rows)[inside]
-    below, above = pk[r, at], pk[r, at + 1]
-    if not (np.all(below > 0) and np.all(above > 0)):  # zeros: _power_at's own rule
-        return _power_at(_crossed_psds(profiles, lo, hi), rows, n)
-    power = np.full(n.shape, np.nan)
-    power[inside] = _loglog(ln, j, q[inside], below, above)
-    return power
+    if bins.size <= CRITICAL_BINS:
+        pk = _welch_at_bins(roads, dx, bins, nperseg, noverlap)
+        at = np.searchsorted(bins, j + 1)  # bin j + 1 (positive bin j) in pk's columns
+        r = np.asarray(rows)[inside]
+        below, above = pk[r, at], pk[r, at + 1]
+        if np.all(below > 0) and np.all(above > 0):  # else zeros: _power_at's own rule
+            power = np.full(n.shape, np.nan)
+            power[inside] = _loglog(ln, j, q, below, above)
+            return power
+    return _power_at(_psd_of_rows(roads, dx)[:2], rows, n)
+
+
+def _bracket(nk, n):
+    """``(inside, ln, q, j)``: which queries ``n`` lie within the frequencies ``nk``, the
+    logarithms of ``nk`` and of those queries, and the interval ``[nk[j], nk[j + 1]]`` of
+    each, as :meth:`~vbictl.ProfileSpectrum.at` looks them up."""
+    inside = (nk[0] <= n) & (n <= nk[-1]) if nk.size >= 2 else np.zeros(n.shape, bool)
+    ln, q = np.log(nk), np.log(n[inside])
+    return inside, ln, q, np.clip(np.searchsorted(ln, q, side="right") - 1, 0, nk.size - 2)
 
 
 def _loglog(ln, j, q, below, above):
@@ -483,17 +488,23 @@ def _loglog(ln, j, q, below, above):
     return np.exp(a + (b - a) / (ln[j + 1] - ln[j]) * (q - ln[j]))
 
 
+def _crossed_roads(profiles, lo, hi):
+    """The samples from ``lo`` to ``hi`` of profiles of one sample grid, a row each, or
+    None if they are too short for a PSD (32 samples). The profiles share their stations
+    (the caller groups them so): one slice's indices serve all (a Profile each cost 15 us
+    a sample)."""
+    i0, i1 = profiles[0]._index_range(lo, hi)
+    if i1 + 1 - i0 < 32:
+        return None
+    return np.stack([profile.elevation[i0:i1 + 1] for profile in profiles])
+
+
 def _crossed_psds(profiles, lo, hi):
     """``(n, psd)``: the Welch PSDs (default segments: a quarter of the road) of the roads
     from ``lo`` to ``hi`` of profiles of one sample grid, one row each, in one call; None
     if the roads are too short for one."""
-    # the profiles share their stations (the caller groups them so): one slice's indices
-    # serve all, their samples gathered into one array (a Profile each cost 15 us a sample)
-    i0, i1 = profiles[0]._index_range(lo, hi)
-    if i1 + 1 - i0 < 32:
-        return None
-    roads = np.stack([profile.elevation[i0:i1 + 1] for profile in profiles])
-    return _psd_of_rows(roads, profiles[0].dx)[:2]
+    roads = _crossed_roads(profiles, lo, hi)
+    return None if roads is None else _psd_of_rows(roads, profiles[0].dx)[:2]
 
 
 def _power_at(psds, rows, n: np.ndarray) -> np.ndarray:
@@ -514,10 +525,8 @@ def _power_at(psds, rows, n: np.ndarray) -> np.ndarray:
             if np.count_nonzero(keep) >= 2 and nk[keep][0] <= q <= nk[keep][-1]:
                 power[i] = np.exp(np.interp(np.log(q), np.log(nk[keep]), np.log(row[keep])))
         return power
-    inside = (nk[0] <= n) & (n <= nk[-1]) if nk.size >= 2 else np.zeros(n.shape, bool)
-    rows, q = np.asarray(rows)[inside], np.log(n[inside])
-    ln = np.log(nk)
-    j = np.clip(np.searchsorted(ln, q, side="right") - 1, 0, nk.size - 2)
+    inside, ln, q, j = _bracket(nk, n)
+    rows = np.asarray(rows)[inside]
     power[inside] = _loglog(ln, j, q, pk[rows, j], pk[rows, j + 1])
     return power
 
