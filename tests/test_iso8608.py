@@ -84,40 +84,65 @@ def test_realisations_made_together_equal_each_made_alone(monkeypatch, kwargs):
     assert [p.name for p in together][:2] == ["a", alone.name]
 
 
+def test_phase_factors_are_cos_and_sin_of_the_turns_to_the_last_bits():
+    # cos(2 pi u), sin(2 pi u) by quarter-turn reduction and Taylor series: against the
+    # C library in extended precision, at the quarter turns, next to them and between
+    from vbictl.profiles import iso8608
+
+    edges = np.arange(9) / 8.0
+    u = np.concatenate([edges[:-1], np.nextafter(edges[1:], 0.0), np.nextafter(edges[:-1], 1.0),
+                        np.random.default_rng(0).random(100_000)])
+    cos, sin = iso8608._unit_turns(u)
+    turn = 2 * np.pi * u.astype(np.longdouble)
+    if np.finfo(np.longdouble).eps >= np.finfo(float).eps:
+        pytest.skip("no extended precision here to check against")
+    # 4e-16: a double's rounding of values up to 1 is 1.1e-16; the series and Horner add ~2
+    assert float(np.max(np.abs(cos - np.cos(turn)))) < 4e-16
+    assert float(np.max(np.abs(sin - np.sin(turn)))) < 4e-16
+    # the quarter turns themselves are exact
+    np.testing.assert_array_equal(cos[:8:2], [1.0, 0.0, -1.0, 0.0])
+    np.testing.assert_array_equal(np.abs(sin[:8:2]), [0.0, 1.0, 0.0, 1.0])
+
+
 @pytest.mark.parametrize("kwargs", [dict(road_class="C"), dict(road_class="B", band=(0.05, 1.0))])
 def test_compiled_harmonic_coefficients_equal_numpys_bit_for_bit(monkeypatch, kwargs):
-    # the compiled loop calls the C library's cos and sin as numpy's complex exp does: a
-    # profile has the same samples whether numba has compiled it yet or is not installed
+    # the compiled loop repeats numpy's products and sums in order: a profile has the same
+    # samples whether numba has compiled it yet or is not installed
     pytest.importorskip("numba")
     from vbictl.profiles import _iso8608_numba, iso8608
 
-    if not _iso8608_numba.same_bits():  # there the compiled loop is never used
-        assert iso8608._compiled_phases() is None
-        pytest.skip("the compiled loop runs only with glibc and a numba without SVML")
     _iso8608_numba.compile_spec()
+    assert iso8608._same_bits(_iso8608_numba.phase_coefficients)
     monkeypatch.setattr(iso8608, "SYNTHESIS_BYTES", 1 << 16)  # several blocks
     seeds = [0, 7, [3, 4, 2000], 2**40]
+    for length, dx in [(40.0, 0.02), (20.0, 0.5)]:  # class C: chirp z-transform, inverse FFT
+        def made(compiled):
+            monkeypatch.setattr(iso8608, "_compiled_phases", lambda: compiled)
+            return iso8608._iso8608_profiles(length, dx, [np.random.default_rng(s) for s in seeds],
+                                             [None] * 4, **kwargs)
 
-    def made(compiled):
-        monkeypatch.setattr(iso8608, "_compiled_phases", lambda: compiled)
-        return iso8608._iso8608_profiles(40.0, 0.02, [np.random.default_rng(s) for s in seeds],
-                                         [None] * 4, **kwargs)
-
-    fast, slow = made(_iso8608_numba.phase_coefficients), made(None)
-    for a, b in zip(fast, slow):
-        np.testing.assert_array_equal(a.elevation, b.elevation)
+        fast, slow = made(_iso8608_numba.phase_coefficients), made(None)
+        for a, b in zip(fast, slow):
+            np.testing.assert_array_equal(a.elevation, b.elevation)
 
 
-def test_compiled_harmonics_are_left_out_where_their_bits_could_differ(monkeypatch):
-    # numba with Intel's SVML vectorises cos and sin with other roundings: numpy then forms
-    # the coefficients, whether or not the loop is compiled
+def test_compiled_harmonics_are_left_out_where_their_bits_differ(monkeypatch):
+    # a compiler that fused multiply-adds would round otherwise: numpy then forms the
+    # coefficients, whether or not the loop is compiled
     pytest.importorskip("numba")
-    from numba.core import config
-
     from vbictl.profiles import _iso8608_numba, iso8608
 
-    monkeypatch.setattr(config, "USING_SVML", True, raising=False)
-    assert not _iso8608_numba.same_bits() and iso8608._compiled_phases() is None
+    _iso8608_numba.compile_spec()
+    monkeypatch.setattr(iso8608, "_COMPILED_SAME_BITS", None)
+    assert iso8608._compiled_phases() is _iso8608_numba.phase_coefficients
+
+    def fused(u, first, weights, taylor, coef):
+        _iso8608_numba.phase_coefficients(u, first, weights, taylor, coef)
+        coef[0, 1] = np.nextafter(coef[0, 1], np.inf)  # one bit
+
+    assert not iso8608._same_bits(fused)
+    monkeypatch.setattr(iso8608, "_COMPILED_SAME_BITS", False)
+    assert iso8608._compiled_phases() is None
 
 
 def test_profiles_scaled_together_equal_each_scaled_alone():

@@ -1,14 +1,15 @@
 """The random-phase harmonics' coefficients as one compiled loop (optional: numba).
 
 Private, and imported only where numba is installed: :func:`vbictl.profiles.iso8608.
-_realisations` calls :func:`phase_coefficients` once it is compiled. numpy's
-``scaled * np.exp(1j * phases)`` calls the C library's ``cos`` and ``sin`` one after
-the other for each harmonic, ~45 ns, 90 us for a realisation's 2,063 harmonics (1 in
-spacing, a 75 m road) -- as long as its inverse FFT. This loop makes the same two calls,
-which LLVM joins into one ``sincos``, and writes each coefficient in place (~25 ns a
-harmonic). The same C functions of the same phases, times the same amplitudes: the same
-bits as numpy's (``tests/test_iso8608.py``) -- where that holds (:func:`same_bits`: glibc,
-numba without SVML); elsewhere numpy keeps forming them.
+_realisations` calls :func:`phase_coefficients` once it is compiled. A harmonic's
+coefficient is ``w exp(2 pi i u)`` for its uniform draw ``u`` and complex weight ``w``;
+the C library's ``cos`` and ``sin`` (numpy's complex exp) take ~25-45 ns a harmonic,
+55-90 us for a realisation's 2,063 harmonics (1 in spacing, a 75 m road). This loop
+evaluates the same polynomials as :func:`vbictl.profiles.iso8608._unit_turns` (a quarter
+turn reduction and Taylor series, no library call), which LLVM vectorises: ~1.5 ns a
+harmonic. Both are IEEE products and sums in the same order, so they give the same bits on
+any platform; :func:`vbictl.profiles.iso8608._compiled_phases` checks that once a process
+(a compiler that fused multiply-adds would round otherwise) before it uses the loop.
 
 It compiles in well under a second, once per installation (``vbictl warmup`` covers
 it); until then numpy forms the coefficients and a background process compiles it
@@ -26,38 +27,54 @@ from numba import njit
 SPEC = {"module": __name__, "kernel": "ISO 8608 phases"}
 
 
-@njit(cache=True, nogil=True)
-def phase_coefficients(phases, harmonics, scaled, coef):  # pragma: no cover - compiled
-    """``coef[i, k] = scaled_j exp(i phases[i, k])`` for ``k = harmonics[j]``.
+@njit(cache=True, nogil=True, error_model="numpy")
+def phase_coefficients(u, first, weights, taylor, coef):  # pragma: no cover - compiled
+    """``coef[i, k] = weights[j] exp(2 pi i u[i, k])`` for ``k = first + j``.
 
-    ``phases`` ``(g, draws)``: each realisation's phases; ``harmonics`` and ``scaled``
-    ``(h,)``: the harmonics that carry power and their amplitudes; ``coef`` ``(>= g,
-    2 size)``: the complex coefficients viewed as pairs of floats (real, imaginary).
+    ``u`` ``(g, draws)``: each realisation's uniform draws in [0, 1); ``weights`` ``(2,
+    h)``: the complex weights (real, imaginary rows: contiguous loads, which LLVM
+    vectorises where a column's strided ones it did not, 14 -> 1.5 ns) of harmonics
+    ``first..first+h-1``;
+    ``taylor`` ``(17,)``: :data:`vbictl.profiles.iso8608._QUARTER_TURN_TAYLOR`; ``coef``
+    ``(>= g, 2 columns)``: the complex coefficients viewed as pairs of floats. The
+    arithmetic of :func:`vbictl.profiles.iso8608._unit_turns` and ``_weighted``, step
+    for step.
     """
-    for i in range(phases.shape[0]):
-        for j in range(harmonics.shape[0]):
-            k = harmonics[j]
-            phase = phases[i, k]
-            coef[i, 2 * k] = scaled[j] * math.cos(phase)
-            coef[i, 2 * k + 1] = scaled[j] * math.sin(phase)
-
-
-def same_bits() -> bool:
-    """Whether :func:`phase_coefficients` gives numpy's bits here: on glibc, whose ``cexp``
-    of ``i phi`` (numpy's complex exp) is its own ``cos`` and ``sin`` of ``phi``, with a
-    numba that does not vectorise the calls with Intel's SVML (other roundings). Elsewhere
-    numpy forms the coefficients: a seeded profile must not depend on the path."""
-    import platform
-
-    from numba.core import config
-
-    return platform.libc_ver()[0] == "glibc" and not getattr(config, "USING_SVML", False)
+    s0, s1, s2, s3, s4, s5, s6, s7 = (taylor[0], taylor[1], taylor[2], taylor[3],
+                                      taylor[4], taylor[5], taylor[6], taylor[7])
+    c0, c1, c2, c3, c4, c5, c6, c7, c8 = (taylor[8], taylor[9], taylor[10], taylor[11],
+                                          taylor[12], taylor[13], taylor[14], taylor[15],
+                                          taylor[16])
+    n = weights.shape[1]
+    for i in range(u.shape[0]):
+        turns = u[i, first:first + n]
+        out = coef[i, 2 * first:2 * (first + n)]
+        for j in range(n):
+            t = 4.0 * turns[j]
+            quarter = math.floor(t + 0.5)  # the nearest quarter turn, 0..4
+            r = t - quarter  # exact, |r| <= 1/2
+            z = r * r
+            s = (((((((s7 * z + s6) * z + s5) * z + s4) * z + s3) * z + s2) * z + s1) * z
+                 + s0) * r
+            c = (((((((c8 * z + c7) * z + c6) * z + c5) * z + c4) * z + c3) * z + c2) * z
+                 + c1) * z + c0
+            # rotate by the quarter turns: selections and signs, so that LLVM vectorises
+            half = 0.5 * quarter
+            odd = half != math.floor(half)
+            q = quarter - 4.0 * math.floor(0.25 * quarter)  # 0..3
+            a = s if odd else c
+            b = c if odd else s
+            cos = -a if (q == 1.0 or q == 2.0) else a
+            sin = -b if q >= 2.0 else b
+            wr, wi = weights[0, j], weights[1, j]
+            out[2 * j] = cos * wr - sin * wi
+            out[2 * j + 1] = cos * wi + sin * wr
 
 
 def dummy_args():
     """Arguments of :func:`phase_coefficients`'s one signature, the types ``_realisations``
-    passes: C arrays of float64 and ``int64`` harmonic numbers."""
-    return np.zeros((1, 1)), np.zeros(1, dtype=np.int64), np.zeros(1), np.zeros((1, 2))
+    passes: C arrays of float64 and an ``int`` first harmonic."""
+    return np.zeros((1, 1)), 0, np.zeros((2, 1)), np.zeros(17), np.zeros((1, 2))
 
 
 def compile_spec(spec: dict | None = None) -> None:

@@ -19,6 +19,7 @@ of a Gaussian process, ``sqrt(2/pi)`` times its RMS; checked in the tests).
 from __future__ import annotations
 
 import functools
+import math
 import numbers
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -264,19 +265,71 @@ def _chirp_plan(m, n_samples, k_lo, k_hi):
     return plan
 
 
+#: Taylor coefficients of ``sin(pi r / 2)`` (8, odd powers of ``r``) and ``cos(pi r / 2)``
+#: (9, even powers) for ``|r| <= 1/2``, a quarter turn's half either side of a multiple of
+#: ``pi / 2``; the first terms left out, ``x^17 / 17!`` and ``x^18 / 18!`` at ``x = pi /
+#: 4``, are 5e-17 and 2e-18 (Abramowitz & Stegun 4.3.65-66).
+_QUARTER_TURN_TAYLOR = np.array(
+    [(-1) ** k * (np.pi / 2) ** (2 * k + 1) / math.factorial(2 * k + 1) for k in range(8)]
+    + [(-1) ** k * (np.pi / 2) ** (2 * k) / math.factorial(2 * k) for k in range(9)])
+_QUARTER_TURN_TAYLOR.flags.writeable = False
+
+
+def _unit_turns(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``cos(2 pi u)`` and ``sin(2 pi u)`` of turns ``u`` in [0, 1), to 4e-16.
+
+    The nearest quarter turn ``q`` is taken off exactly (``r = 4 u - q``, ``|r| <= 1/2``),
+    the Taylor series of :data:`_QUARTER_TURN_TAYLOR` give ``cos`` and ``sin`` of ``pi r /
+    2``, and ``q`` rotates them. Only IEEE products, sums, floors and selections, in an
+    order that :func:`vbictl.profiles._iso8608_numba.phase_coefficients` repeats: both
+    give the same bits on every platform, which the C library's ``cos`` and ``sin`` do not
+    promise.
+    """
+    t = u * 4.0
+    quarter = np.floor(t + 0.5)
+    r = t
+    r -= quarter
+    z = r * r
+    coef = _QUARTER_TURN_TAYLOR
+    s = coef[7] * z
+    for k in range(6, 0, -1):
+        s += coef[k]
+        s *= z
+    s += coef[0]
+    s *= r
+    c = coef[16] * z
+    for k in range(15, 8, -1):
+        c += coef[k]
+        c *= z
+    c += coef[8]
+    q = quarter.astype(np.intp)
+    q &= 3
+    minus_s, minus_c = -s, -c
+    return np.choose(q, (c, minus_s, minus_c, s)), np.choose(q, (s, c, minus_s, minus_c))
+
+
+def _weighted(u: np.ndarray, weights: np.ndarray, out: np.ndarray) -> None:
+    """``out = weights exp(2 pi i u)``, ``weights`` ``(2, n)`` rows (real, imaginary) and
+    ``out`` complex, as the compiled loop computes it."""
+    cos, sin = _unit_turns(u)
+    wr, wi = weights
+    out.real = cos * wr - sin * wi
+    out.imag = cos * wi + sin * wr
+
+
 def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
                   draw_all=True) -> np.ndarray:
     """Elevations ``(len(rngs), n_samples)`` of random-phase realisations, one per generator.
 
     Each generator draws its phases as :func:`iso8608_profile` does for one profile, so a
     row equals the profile of that seed. Only the harmonics inside the band carry power
-    (at 1 in spacing about one in seven): their phase factors alone are computed, and with
-    ``draw_all=False`` (generators that are not used afterwards) only the phases up to the
-    last of them are drawn -- the first values of a longer draw. The sums run as batched
-    FFT calls of at most :data:`SYNTHESIS_BYTES` of coefficients, in one buffer that is
-    zero outside the band once and overwritten inside it for each block: the chirp
-    z-transform of :func:`_chirp_plan` where it is cheaper (short roads), else one inverse
-    real FFT of the whole grid.
+    (at 1 in spacing about one in seven): their phase factors alone are computed
+    (:func:`_unit_turns`), and with ``draw_all=False`` (generators that are not used
+    afterwards) only the phases up to the last of them are drawn -- the first values of a
+    longer draw. The sums run as batched FFT calls of at most :data:`SYNTHESIS_BYTES` of
+    coefficients, in one buffer that is zero outside the band once and overwritten inside
+    it for each block: the chirp z-transform of :func:`_chirp_plan` where it is cheaper
+    (short roads), else one inverse real FFT of the whole grid.
     """
     m, amplitude = _amplitudes(n_samples, dx, gd, waviness, band, n0)
     size = amplitude.size
@@ -284,42 +337,47 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
     # the Nyquist harmonic's sign needs the last phase when it carries power
     draw = size if draw_all or amplitude[-1] != 0 else (int(used[-1]) + 1 if used.size else 0)
     inner = used[used < size - 1]
+    first = int(inner[0]) if inner.size else 0
+    if inner.size and inner[-1] - first + 1 != inner.size:
+        raise AssertionError("the harmonics inside a band are consecutive")
     # The Nyquist harmonic cos(pi j + phi) = cos(phi) (-1)^j: its power P as a real
     # coefficient +-sqrt(P), of variance P, as the band integral needs
     nyquist = amplitude[-1]
-    plan = _chirp_plan(m, n_samples, int(inner[0]), int(inner[-1])) if inner.size else None
+    plan = _chirp_plan(m, n_samples, first, int(inner[-1])) if inner.size else None
+    weights = np.zeros((2, inner.size))
     if plan is None:
         # the inverse FFT's 1/m (and the real part's 1/2) undone in the amplitudes
-        scaled, columns, first = amplitude[inner] * (m / 2), size, 0
+        weights[0], columns = amplitude[inner] * (m / 2), size
     else:
-        (length, chi_k, kernel, chi_j), first = plan, int(inner[0])
-        scaled, columns = amplitude[inner], first + length
+        # the chirp z-transform's first product, chi_k, taken into the weights
+        length, chi_k, kernel, chi_j = plan
+        weighted = amplitude[inner] * chi_k
+        weights[0], weights[1] = weighted.real, weighted.imag
+        columns = first + length
     out = np.empty((len(rngs), n_samples))
     block = max(1, min(len(rngs), SYNTHESIS_BYTES // (16 * columns)))
     coef = np.zeros((block, columns), dtype=complex)
-    phases = np.empty((block, draw))
+    turns = np.empty((block, draw))
     compiled = _compiled_phases()
     for b0 in range(0, len(rngs), block):
         group = rngs[b0:b0 + block]
         g = len(group)
-        # rng.uniform(0, 2 pi) is 0 + 2 pi u of the same doubles u: random() into the rows
-        # and one product give its bits, at half the cost (12 against 5 us a road)
-        for row, rng in zip(phases, group):
+        # rng.uniform(0, 2 pi) is 0 + 2 pi u of the same doubles u: the phases in turns
+        for row, rng in zip(turns, group):
             rng.random(out=row)
-        phases[:g] *= 2 * np.pi
-        if compiled is not None:  # the same bits, 2x faster
-            compiled(phases[:g], inner, scaled, coef.view(float))
-        else:
-            coef[:g, inner] = scaled * np.exp(1j * phases[:g, inner])
-        sign = np.where(phases[:g, -1] < np.pi, nyquist, -nyquist) if nyquist != 0 else None
+        if compiled is not None:  # the same bits, ~10x faster
+            compiled(turns[:g], first, weights, _QUARTER_TURN_TAYLOR, coef.view(float))
+        elif inner.size:
+            _weighted(turns[:g, first:first + inner.size], weights,
+                      coef[:g, first:first + inner.size])
+        # 2 pi u < pi exactly where u < 1/2 (2 pi and pi are one power of 2 apart)
+        sign = np.where(turns[:g, -1] < 0.5, nyquist, -nyquist) if nyquist != 0 else None
         if plan is None:
             if sign is not None:
                 coef[:g, -1] = sign * m  # the inverse FFT's 1/m undone
             out[b0:b0 + g] = fft.irfft(coef[:g], n=m, axis=-1)[:, :n_samples]
             continue
-        u = coef[:g, first:]  # harmonic first + p in column p
-        u[:, :chi_k.size] *= chi_k
-        spectrum = fft.fft(u, axis=-1)
+        spectrum = fft.fft(coef[:g, first:], axis=-1)  # harmonic first + p in column p
         spectrum *= kernel
         y = fft.ifft(spectrum, axis=-1, overwrite_x=True)[:, chi_k.size - 1:][:, :n_samples]
         out[b0:b0 + g] = y.real * chi_j.real - y.imag * chi_j.imag  # Re(y chi_j)
@@ -328,25 +386,45 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
     return out
 
 
+#: Whether the compiled coefficients were found equal to :func:`_weighted`'s in this
+#: process (None: not checked yet).
+_COMPILED_SAME_BITS = None
+
+
 def _compiled_phases():
     """:func:`vbictl.profiles._iso8608_numba.phase_coefficients` once it is compiled (else it
     starts compiling in the background), or None: numpy forms the coefficients.
 
-    Only where both make the same C library calls (:func:`_iso8608_numba.same_bits`), so
-    that a seeded profile never depends on whether the loop was compiled yet."""
+    Only where it gives :func:`_weighted`'s bits, checked once a process on turns at and
+    between the quarter-turn boundaries (a compiler that fused multiply-adds would round
+    otherwise), so that a seeded profile never depends on whether the loop was compiled."""
+    global _COMPILED_SAME_BITS
     from .._backend import numba_available
 
-    if not numba_available():
+    if not numba_available() or _COMPILED_SAME_BITS is False:
         return None
     from .. import _jit
     from . import _iso8608_numba as kernels
 
-    if not kernels.same_bits():
+    if not _jit.ready_or_background(kernels.phase_coefficients, kernels.dummy_args(),
+                                    kernels.SPEC):
         return None
+    if _COMPILED_SAME_BITS is None:
+        _COMPILED_SAME_BITS = _same_bits(kernels.phase_coefficients)
+    return kernels.phase_coefficients if _COMPILED_SAME_BITS else None
 
-    if _jit.ready_or_background(kernels.phase_coefficients, kernels.dummy_args(), kernels.SPEC):
-        return kernels.phase_coefficients
-    return None
+
+def _same_bits(compiled) -> bool:
+    """Whether ``compiled`` forms :func:`_weighted`'s coefficients, bit for bit."""
+    edges = np.arange(9) / 8.0
+    u = np.concatenate([edges[:-1], np.nextafter(edges[1:], 0.0), np.nextafter(edges[:-1], 1.0),
+                        np.random.default_rng(8608).random(229)])[None, :]
+    weights = np.random.default_rng(1).normal(size=(2, u.shape[1]))
+    fast = np.zeros((1, u.shape[1]), dtype=complex)
+    slow = fast.copy()
+    compiled(u, 0, weights, _QUARTER_TURN_TAYLOR, fast.view(float))
+    _weighted(u, weights, slow)
+    return fast.tobytes() == slow.tobytes()
 
 
 def _resolve_gd0(road_class, gd0, which) -> float:
