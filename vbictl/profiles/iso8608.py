@@ -195,12 +195,13 @@ def _rng(seed) -> np.random.Generator:
     raise TypeError(f"seed must be None, an int or a numpy.random.Generator, got {seed!r}")
 
 
-#: Bytes of spectral coefficients synthesised by one inverse FFT call (a block of
-#: realisations): a few MB, so that the block's coefficients stay in the cache between
-#: being formed and transformed; it also bounds :func:`_realisations`' memory whatever
-#: the number of realisations (32 MB blocks ran 1.8x slower, the time going to page
-#: faults and memory traffic, not to the FFT).
-SYNTHESIS_BYTES = 4 << 20
+#: Bytes of spectral coefficients synthesised by one FFT call (a block of realisations):
+#: small enough that a block's coefficients, spectra and samples stay in the cache from
+#: one pass to the next; it also bounds :func:`_realisations`' memory whatever the number
+#: of realisations. Measured over roads of 40 m to 2 km (2026-12-25): 384 KB to 1 MB
+#: equally fast, 4 MB 1.3-1.8x slower (a 75 m road at 1 in: 139 against 84 us), 32 MB
+#: slower still; below 256 KB a block is one road and the calls' overhead shows.
+SYNTHESIS_BYTES = 512 << 10
 
 
 @functools.lru_cache(maxsize=64)
