@@ -234,3 +234,44 @@ def test_grind_for_bridge_and_assess_take_the_start():
                                start="rest")
     assert a.crossings["daf"][0] == pytest.approx(one.daf(), rel=1e-9)
     assert a.settings["start"] == "rest"
+
+
+class _Tilted(vb.SprungMass):
+    """A model with its own equilibrium: the batch must call it, not the parent's shortcut."""
+
+    def equilibrium_state(self, zc, zc_dot):
+        return super().equilibrium_state(zc, zc_dot) + np.array([1e-3, 0.0])
+
+
+@pytest.mark.parametrize("start", ["slope", "rest", "equilibrium"])
+def test_a_batch_makes_its_members_starts_together_with_each_ones_bits(case, start):
+    # batch_crossings forms the named starts of members that differ only by their roads in
+    # one call (StartContact.named_states); each row must be the member's own start_state
+    from vbictl import _crossing
+
+    bridge, _, road = case
+    rng = np.random.default_rng(3)
+    # from 10 m before station 0: the rear axles of the truck and the group start there
+    roads = [vb.Profile(np.concatenate([np.zeros(40), road.elevation])
+                        + rng.normal(0, 1e-3, len(road) + 40), dx=road.dx, start=-10.0)
+             for _ in range(4)]
+    vehicles = [vb.SprungMass.from_frequency(6e3, 3.0, 0.2), vb.QuarterCar(500, 50, 2e4, 1e3, 2e5),
+                vb.GoldenCar(), vb.TwoAxleTruck(2e4, 8e4, 5.0, 2.5, 4e5, 1e4, 4e5, 1e4),
+                vb.VehicleGroup([vb.SprungMass.from_frequency(6e3, 3.0, 0.2),
+                                 vb.QuarterCar(500, 50, 2e4, 1e3, 2e5)], [0.0, 4.0]),
+                _Tilted.from_frequency(6e3, 3.0, 0.2)]
+    bridge_start = 6.0 if start == "equilibrium" else 0.0  # on the span: a deflection
+    for vehicle in vehicles:
+        contact = _crossing.StartContact.of(bridge, vehicle, bridge_start)
+        r0, g0 = _crossing.member_tables(roads, np.array([0.0]), contact.axles)
+        lm = vehicle.linear_model()
+        together = contact.named_states(vehicle, lm.A.shape[0], r0[0], g0[0], SPEED, start,
+                                        bridge.modal_stiffness, lm.static_load)
+        for road_k, row in zip(roads, together, strict=True):
+            alone = vb.start_state(bridge, vehicle, road_k, SPEED, start=start,
+                                   bridge_start=bridge_start)
+            np.testing.assert_array_equal(row, alone)
+    tilted = vb.start_state(bridge, vehicles[-1], roads[0], SPEED, start=start)
+    assert tilted[bridge.n_modes * 2] == pytest.approx(
+        vb.start_state(bridge, vehicles[0], roads[0], SPEED, start=start)[2 * bridge.n_modes]
+        + 1e-3, abs=1e-12)

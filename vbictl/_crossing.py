@@ -440,6 +440,14 @@ class StartContact:
                     + f"; got {start.size} values")
             return np.concatenate([np.zeros(2 * n) if bridge_state is None else bridge_state,
                                    start])
+        return self.named_states(vehicle, nv, np.asarray(r0)[None], np.asarray(g0)[None], speed,
+                                 start, K, W, bridge_state)[0]
+
+    def named_states(self, vehicle, nv, r0, g0, speed, start, K, W, bridge_state=None):
+        """:meth:`state` of a named ``start`` (a string) on several roads at once: ``r0``,
+        ``g0`` ``(P, na)``, one row per road; ``(P, 2 n + nv)``, each row the bits of
+        :meth:`state` on that road (the same operations row by row)."""
+        n = self.n
         if bridge_state is not None:
             q, qd = bridge_state[:n], bridge_state[n:]
         elif start == "equilibrium":
@@ -450,7 +458,10 @@ class StartContact:
         zc, zcd = contact_kinematics(r0, g0, self.phi, self.dphi, q, qd, speed)
         if start != "slope":
             zcd = np.zeros(np.shape(zc))
-        return np.concatenate([q, qd, vehicle.equilibrium_state(zc, zcd)])
+        y = np.empty((zc.shape[0], 2 * n + nv))
+        y[:, :n], y[:, n:2 * n] = q, qd
+        y[:, 2 * n:] = vehicle._equilibrium_states(zc, zcd)
+        return y
 
 
 def left_limits(lm, block, accel, speed, y, phi_end, dphi_end, r_end, g_end):

@@ -1029,7 +1029,7 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     # the start is shared geometry: the shapes once, the road once per distinct profile
     contact = StartContact.of(ref_b, ref_v, bridge_start)
     r0, g0 = member_tables(distinct, np.array([0.0]), contact.axles)  # (1, members, na)
-    road0 = {id(p): (r0[:, i], g0[:, i]) for i, p in enumerate(distinct)}
+    road0 = {id(p): i for i, p in enumerate(distinct)}
     if initial_states is None:
         rows = [None] * B
     else:
@@ -1043,23 +1043,30 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
         raise ValueError(f"start needs {B} rows (one per member), got {how.shape[0]}")
     W = np.stack([lm.static_load for lm in lm_distinct])[v_index]
     # A named start is one state per distinct vehicle, road, speed (and bridge, for
-    # "equilibrium"): a sweep's grid repeats each many times, so each is made once.
-    starts: dict = {}
-
-    def start_state(b, v, lm, p, s_, row, h):
-        named = row is None and isinstance(h, str)
-        key = (id(v), id(p), float(s_), h, id(b) if h == "equilibrium" else None) \
-            if named else None
-        if key in starts:
-            return starts[key]
-        y = contact.state(v, lm.A.shape[0], *(t[0] for t in road0[id(p)]), s_, row, h,
-                          b.modal_stiffness, lm.static_load)
-        if named:
-            starts[key] = y
-        return y
-
-    y0 = np.stack([start_state(*member) for member in zip(
-        bridge_list, vehicle_list, lms, profile_list, speeds, rows, how, strict=True)])
+    # "equilibrium"): a sweep's grid repeats each many times, so each is made once; and
+    # the roads of one vehicle, speed and bridge in one call (a Monte Carlo's members
+    # differ by their roads alone: one call, not one a member, ~10 us each)
+    named: dict = {}  # (vehicle, speed, start, bridge) -> {road: members}
+    states: list = [None] * B
+    for i, (b, v, p, s_, row, h) in enumerate(zip(bridge_list, vehicle_list, profile_list,
+                                                  speeds, rows, how, strict=True)):
+        if row is None and isinstance(h, str):
+            key = (id(v), float(s_), h, id(b) if h == "equilibrium" else None)
+            named.setdefault(key, {}).setdefault(road0[id(p)], []).append(i)
+        else:
+            k = road0[id(p)]
+            states[i] = contact.state(v, lms[i].A.shape[0], r0[0, k], g0[0, k], s_, row, h,
+                                      b.modal_stiffness, lms[i].static_load)
+    for group in named.values():
+        i = next(iter(group.values()))[0]
+        roads = list(group)
+        ys = contact.named_states(vehicle_list[i], lms[i].A.shape[0], r0[0, roads],
+                                  g0[0, roads], speeds[i], how[i],
+                                  bridge_list[i].modal_stiffness, lms[i].static_load)
+        for y, members_ in zip(ys, group.values()):
+            for j in members_:
+                states[j] = y
+    y0 = np.stack(states)
     accel = np.stack([blk[1] for blk in blocks])[v_index]
     mask = _window_mask(x - bridge_start, window, ref_b.length)
     if not mask.any():  # as CrossingResponse.daf: a DAF over no time point is undefined

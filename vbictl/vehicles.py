@@ -183,6 +183,13 @@ class Vehicle(LTIModel):
         """State in static equilibrium riding a contact point at ``zc`` moving at ``zc_dot``."""
         raise NotImplementedError
 
+    def _equilibrium_states(self, zc: np.ndarray, zc_dot: np.ndarray) -> np.ndarray:
+        """:meth:`equilibrium_state` of each row of ``zc``, ``zc_dot`` ``(P, axles)``, as
+        ``(P, states)``: a batch's start states on its members' roads. Models whose state
+        is the contact's own values override it with the same values, without a call a
+        row (a Monte Carlo's 2,048 calls were ~10 us a sample)."""
+        return np.stack([self.equilibrium_state(a, b) for a, b in zip(zc, zc_dot, strict=True)])
+
     @property
     def frequencies(self) -> np.ndarray:
         """Undamped natural frequencies (Hz) of the vehicle on a rigid road, ascending."""
@@ -336,6 +343,11 @@ class SprungMass(Vehicle):
     def equilibrium_state(self, zc: ArrayLike, zc_dot: ArrayLike) -> np.ndarray:
         return np.array([np.ravel(zc)[0], np.ravel(zc_dot)[0]], dtype=float)
 
+    def _equilibrium_states(self, zc: np.ndarray, zc_dot: np.ndarray) -> np.ndarray:
+        if type(self).equilibrium_state is not SprungMass.equilibrium_state:  # a subclass's
+            return super()._equilibrium_states(zc, zc_dot)
+        return np.stack([zc[:, 0], zc_dot[:, 0]], axis=1).astype(float)
+
 
 class MovingForce(Vehicle):
     """A constant downward force moving across the bridge (Fryba's problem).
@@ -377,6 +389,9 @@ class MovingForce(Vehicle):
 
     def equilibrium_state(self, zc: ArrayLike, zc_dot: ArrayLike) -> np.ndarray:
         return np.zeros(0)
+
+    def _equilibrium_states(self, zc: np.ndarray, zc_dot: np.ndarray) -> np.ndarray:
+        return np.zeros((zc.shape[0], 0))
 
 
 class QuarterCar(Vehicle):
@@ -461,6 +476,12 @@ class QuarterCar(Vehicle):
     def equilibrium_state(self, zc: ArrayLike, zc_dot: ArrayLike) -> np.ndarray:
         zc, zcd = float(np.ravel(zc)[0]), float(np.ravel(zc_dot)[0])
         return np.array([zc, zcd, zc, zcd])
+
+    def _equilibrium_states(self, zc: np.ndarray, zc_dot: np.ndarray) -> np.ndarray:
+        if type(self).equilibrium_state is not QuarterCar.equilibrium_state:  # a subclass's
+            return super()._equilibrium_states(zc, zc_dot)
+        zc, zcd = zc[:, 0], zc_dot[:, 0]
+        return np.stack([zc, zcd, zc, zcd], axis=1).astype(float)
 
 
 class GoldenCar(QuarterCar):
