@@ -157,6 +157,60 @@ def test_short_tracks_filtered_side_by_side_equal_each_alone(tracks):
 
 
 @needs_numba
+@pytest.mark.parametrize("n", [3000, 40_000])  # one lane a track; a long track's eight lanes
+def test_peeks_read_the_first_pieces_running_sum_from_the_same_run(n):
+    # sums_many(..., peeks): the sums over [cuts[0], p) alongside the pieces, from one run
+    # (a study's crossed stretch and its whole road); the pieces keep their bits, a peek
+    # equals the piece [cuts[0], p) run alone, and both the recursion of the reference
+    from vbictl.profiles import _iri_numba
+
+    dx = 0.05
+    base = round(0.25 / dx)
+    rng = np.random.default_rng(5)
+    zs = [np.cumsum(rng.normal(0, 1e-3, n)) for _ in range(9)]
+    x0s = [np.array([s, 0.0, s, 0.0]) for s in
+           ((z[round(11.0 / dx)] - z[0]) / 11.0 for z in zs)]
+    steps = n - base
+    cuts, peeks = [0, steps - 7, steps], [steps - 7, 1234, steps - 500]  # unsorted, one on a cut
+    got = _iri_numba.sums_many(zs, x0s, base, dx, cuts, peeks)
+    assert got.shape == (9, 2 + 3)
+    np.testing.assert_array_equal(got[:, :2], _iri_numba.sums_many(zs, x0s, base, dx, cuts))
+    for k, p in enumerate(peeks):
+        alone = _iri_numba.sums_many(zs, x0s, base, dx, [0, p])[:, 0]
+        if n == 3000:  # one running sum, stopped at p or read on its way: the same additions
+            np.testing.assert_array_equal(got[:, 2 + k], alone)
+        np.testing.assert_allclose(got[:, 2 + k], alone, rtol=1e-13)
+    ref = reference_slopes(zs[3], dx)
+    np.testing.assert_allclose(got[3, 2:], [ref[:p].sum() for p in peeks], rtol=1e-12)
+    with pytest.raises(ValueError, match="first piece"):
+        _iri_numba.sums_many(zs, x0s, base, dx, [0, 100, steps], [200])
+
+
+def test_iri_values_to_stations_are_the_iri_over_each_stretch():
+    # _iri_values(..., to=...): the IRIs from the start to each station, from the run of
+    # the whole profiles' (numba and numpy backends alike), as iri(over=...) gives them
+    from vbictl.profiles import roughness
+
+    rng = np.random.default_rng(8)
+    profiles = [Profile(np.cumsum(rng.normal(0, 5e-4, 1600)), dx=0.05) for _ in range(3)]
+    whole, part = roughness._iri_values(profiles, unit="in/mi", to=[30.0, 60.0])
+    assert part.shape == (3, 2)
+    for p, w, row in zip(profiles, whole, part, strict=True):
+        assert w == iri(p, unit="in/mi").value  # the scaling's value keeps its bits
+        for e, value in zip((30.0, 60.0), row):
+            assert value == pytest.approx(iri(p, over=(0.0, e), unit="in/mi").value,
+                                          rel=1e-13)
+    with pytest.raises(ValueError, match="within over"):
+        roughness._iri_values(profiles, over=(0.0, 40.0), to=[50.0])
+    run, steps, _, end = roughness._simulate(profiles, start=None, init="e1926",
+                                             moving_average=True, backend="numpy")
+    ends = [roughness._count_range(steps, (None, e), end)[1] for e in (30.0, 60.0)]
+    sums = run.sums([0, steps.n], ends)  # the numpy filter's peeks
+    np.testing.assert_allclose(sums[:, 1:] / np.array(ends) * roughness._unit_factor("in/mi"),
+                               part, rtol=1e-12)
+
+
+@needs_numba
 def test_lane_layout_invariants():
     from vbictl.profiles._iri_numba import LANES, layout
 

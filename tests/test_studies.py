@@ -245,6 +245,39 @@ def test_generated_profiles_are_cached_within_bounds():
     assert s.build(realisation=0)[2] is again  # and now cached
 
 
+def test_the_crossed_iri_comes_from_the_scaling_run(monkeypatch):
+    # a generated road is scaled by its IRI over the whole profile and reports the IRI of
+    # the stretch crossed (station 0 to the span's end): both from one run of the filter,
+    # the second the iri() of that stretch to rounding; a shifted road has its own run
+    from vbictl.profiles import roughness
+
+    calls = []
+    values = roughness._iri_values
+
+    def spy(*args, **kwargs):
+        calls.append(kwargs.get("to"))
+        return values(*args, **kwargs)
+
+    monkeypatch.setattr(roughness, "_iri_values", spy)
+    s = Scenario(span=20.0, approach=8.0, iri=100.0, profile_dx=0.5)
+    ds = monte_carlo(5, s, seed=2, dt=DT)
+    assert calls == [[28.0]]  # one run: the chunk's five roads, scaled and crossed
+    for k in range(5):
+        road = s.build(realisation=int(ds["realisation"][k]))[2]
+        assert float(ds["profile_iri"][k]) == pytest.approx(
+            vb.iri(road, start=0.0, over=(0.0, 28.0)).value, rel=1e-12)
+    calls.clear()
+    shifted = monte_carlo(3, s, vary=("phase", "offset"), offset_range=(1.0, 2.0), seed=2,
+                          dt=DT)
+    # scaled in one run, then each shifted road (its own start) crossed in its own
+    assert calls == [[28.0], None, None, None]
+    k = 1
+    road = s.build(realisation=int(shifted["realisation"][k]),
+                   offset=float(shifted["offset"][k]), max_offset=2.0)[2]
+    assert float(shifted["profile_iri"][k]) == pytest.approx(
+        vb.iri(road, start=0.0, over=(0.0, 28.0)).value, rel=1e-12)
+
+
 def test_a_realisation_shared_by_cells_is_generated_once(monkeypatch):
     # cells of a sweep share a realisation: one synthesis for the whole sweep, whatever
     # its chunks (each chunk's cells once took the cached road out and made it again)
@@ -252,9 +285,9 @@ def test_a_realisation_shared_by_cells_is_generated_once(monkeypatch):
     made = []
     generate = Scenario._generate
 
-    def spy(self, ps, keys):
+    def spy(self, ps, keys, crossed=None):
         made.extend(keys)
-        return generate(self, ps, keys)
+        return generate(self, ps, keys, crossed)
 
     monkeypatch.setattr(Scenario, "_generate", spy)
     ds = sweep({"speed": np.linspace(10.0, 20.0, 12), "realisation": [0, 1]}, s, dt=DT,

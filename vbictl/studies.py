@@ -213,8 +213,12 @@ class Scenario:
         """``(bridge, vehicle, profile, speed, bridge_start)`` for these parameter values."""
         return self._build_many([params])[0]
 
-    def _build_many(self, cells) -> list:
-        """:meth:`build` of each parameter dict, the generated profiles made together."""
+    def _build_many(self, cells, crossed: dict | None = None) -> list:
+        """:meth:`build` of each parameter dict, the generated profiles made together.
+
+        ``crossed``, a dict, receives ``id(profile): (profile, (lo, hi), iri)`` for the
+        profiles generated here: the IRI (m/km) of the stretch crossed, stations ``lo``
+        (0) to ``hi`` (the span's end), from the scaling's own run of the IRI filter."""
         unknown = set().union(*cells) - set(self.parameters())
         if unknown:
             raise ValueError(f"unknown scenario parameter(s) {sorted(unknown)}; "
@@ -247,11 +251,11 @@ class Scenario:
         own = self._key(self)
         keys = [own if params.keys().isdisjoint(ROAD_PARAMETERS) else self._key(p)
                 for p, params in zip(ps, cells)]
-        for member, profile in zip(members, self._profiles(ps, keys)):
+        for member, profile in zip(members, self._profiles(ps, keys, crossed)):
             member[2] = profile
         return [tuple(m) for m in members]
 
-    def _profiles(self, ps, keys) -> list:
+    def _profiles(self, ps, keys, crossed=None) -> list:
         """The profiles of some parameter sets (replaced scenarios) with their :meth:`_key`,
         those not cached generated together (:meth:`_generate`)."""
         # each distinct key once (cells of a sweep share a realisation: the first found it
@@ -259,7 +263,7 @@ class Scenario:
         last_use = {key: i for i, key in enumerate(keys) if key is not None}
         bases = {key: self._cache.pop(key, None) for key in last_use}
         missing = {key: ps[i] for key, i in last_use.items() if bases[key] is None}
-        bases.update(self._generate(list(missing.values()), list(missing)))
+        bases.update(self._generate(list(missing.values()), list(missing), crossed))
         # most recently used last; a Monte Carlo draws a new realisation per sample, so the
         # cache is bounded (it held every profile: 24 KB a sample, 3 GB at 10^5)
         for key in sorted(last_use, key=last_use.get):
@@ -283,12 +287,13 @@ class Scenario:
     def _length(p) -> float:
         return float(p.approach + p.span + max(p.max_offset, p.offset) + 2.0)
 
-    def _generate(self, ps, keys) -> dict:
+    def _generate(self, ps, keys, crossed=None) -> dict:
         """``{key: profile}`` for parameter sets whose profiles are not cached: the
         realisations of one grid and spectrum in one batched synthesis, each from its own
         seed sequence ``(seed, realisation, waviness)`` -- the profile
         :func:`~vbictl.iso8608_profile` gives for it alone."""
         from .profiles.iso8608 import _iso8608_profiles, _scaled_to_iri_many
+        from .profiles.roughness import _unit_factor
 
         groups: dict = {}
         for p, key in zip(ps, keys):
@@ -307,9 +312,18 @@ class Scenario:
             for (p, key), raw in zip(members, raws):
                 units.setdefault(p.iri_unit, []).append((p, key, raw))
             for unit, items in units.items():
-                scaled = _scaled_to_iri_many([raw for _, _, raw in items],
-                                             [p.iri for p, _, _ in items], unit)
+                # the stretch crossed, from station 0 (where the profile starts) to the
+                # span's end, as _run_chunk reads it, counted in the scaling's run
+                ends = [min(raw.end, float(p.approach) + float(p.span)) for p, _, raw in items]
+                to = sorted(set(ends))
+                scaled, partial = _scaled_to_iri_many([raw for _, _, raw in items],
+                                                      [p.iri for p, _, _ in items], unit, to=to)
                 out.update(zip([key for _, key, _ in items], scaled))
+                if crossed is not None:
+                    m_km = _unit_factor("m/km") / _unit_factor(unit)
+                    for q, row, e, (p, _, _) in zip(scaled, partial, ends, items, strict=True):
+                        if not p.offset:  # a shifted road is another object, crossed elsewhere
+                            crossed[id(q)] = (q, (0.0, e), float(row[to.index(e)] * m_km))
         return out
 
 
@@ -377,7 +391,8 @@ def _run_chunk(scenario, cells, options) -> dict:
     from .profiles.roughness import _iri_values
     from .simulate import LiftOffWarning
 
-    members = scenario._build_many(cells)
+    crossed_iri: dict = {}  # the generated roads' crossed IRIs, from their scaling's run
+    members = scenario._build_many(cells, crossed_iri)
     starts = [params.get("start", scenario.start) for params in cells]
     n = len(members)
     out = {k: np.empty(n) for k in METRICS if k != "lift_off"}
@@ -428,7 +443,13 @@ def _run_chunk(scenario, cells, options) -> dict:
                                         min(profile.end, start + bridge.length))
             ranges.setdefault(key, {}).setdefault(id(profile), (profile, []))[1].append(i)
     for (_, _, _, lo, hi), distinct in ranges.items():
-        values = _iri_values([p for p, _ in distinct.values()], start=lo, over=(lo, hi))
+        roads = [p for p, _ in distinct.values()]
+        known = [crossed_iri.get(id(p), (None, None, np.nan)) for p in roads]
+        values = np.array([v if q is p and span == (lo, hi) else np.nan
+                           for p, (q, span, v) in zip(roads, known)])
+        todo = np.flatnonzero(np.isnan(values))
+        if todo.size:
+            values[todo] = _iri_values([roads[i] for i in todo], start=lo, over=(lo, hi))
         rows = [i for _, idx in distinct.values() for i in idx]  # each cell's road: its row
         which = np.repeat(np.arange(len(distinct)), [len(idx) for _, idx in distinct.values()])
         for (_, idx), value in zip(distinct.values(), values):

@@ -45,7 +45,8 @@ def _gen_source(lanes: int, write: bool) -> str:
     ``write=False``: ``kernel(z, base, coef, w0, starts, T, ev_i, ev_lane, ev_slot,
     sums)`` -- at the iteration ``ev_i[e]`` (before it runs) the running sum of
     lane ``ev_lane[e]`` is added to ``sums[ev_slot[e]]`` (dropped when the slot
-    is negative) and restarted. ``write=True``: ``kernel(z, base, coef, w0,
+    is -1) and restarted; a slot ``-2 - k`` adds it to ``sums[k]`` and lets it run
+    on (a peek: the sum so far, from the same run). ``write=True``: ``kernel(z, base, coef, w0,
     starts, T, out)`` stores every step's ``|y|`` instead: a step written by
     two lanes keeps the value of the lane that started first (it writes it at
     a later iteration), which is past its warm-up there.
@@ -88,11 +89,14 @@ def _gen_source(lanes: int, write: bool) -> str:
                   f"            s_{j} += abs(t1 + t2)"]
     lines += ["        i0 = i1"]
     if not write:
-        lines += ["        if e < n_ev:", "            lane = ev_lane[e]", "            v = 0.0"]
+        lines += ["        if e < n_ev:", "            lane = ev_lane[e]",
+                  "            slot = ev_slot[e]", "            v = 0.0"]
         for j in J:
             lines += [f"            {'if' if j == 0 else 'elif'} lane == {j}:",
-                      f"                v = s_{j}", f"                s_{j} = 0.0"]
-        lines += ["            if ev_slot[e] >= 0:", "                sums[ev_slot[e]] += v"]
+                      f"                v = s_{j}", "                if slot >= -1:",
+                      f"                    s_{j} = 0.0"]
+        lines += ["            if slot >= 0:", "                sums[slot] += v",
+                  "            elif slot <= -2:", "                sums[-2 - slot] += v"]
     lines += ["    return i0"]
     return "\n".join(lines) + "\n"
 
@@ -203,8 +207,12 @@ def sums(z, x0, base, dx, cuts) -> np.ndarray:
     return out
 
 
-def sums_many(zs, x0s, base, dx, cuts) -> np.ndarray:
-    """:func:`sums` of tracks of one length, ``(tracks, len(cuts) - 1)``.
+def sums_many(zs, x0s, base, dx, cuts, peeks=()) -> np.ndarray:
+    """:func:`sums` of tracks of one length, ``(tracks, len(cuts) - 1 + len(peeks))``.
+
+    ``peeks``: steps ``cuts[0] < p <= cuts[1]``; column ``len(cuts) - 1 + k`` is the sum
+    over ``[cuts[0], peeks[k])``, the first piece's running sum read on its way (the
+    pieces' sums are those without peeks, bit for bit).
 
     A track that :func:`layout` runs as one lane (up to about ``2 warm`` steps: the
     profiles of a crossing, a Monte Carlo's roads) is one lane of the kernel here, eight
@@ -218,11 +226,21 @@ def sums_many(zs, x0s, base, dx, cuts) -> np.ndarray:
     coef, to_w, warm = _prepared(dx, base)
     n = zs[0].size
     lanes, T, starts, counted = layout(n - base, warm)
-    if lanes != 1:
-        return np.vstack([sums(zt, xt, base, dx, cuts) for zt, xt in zip(zs, x0s, strict=True)])
+    peeks = [int(p) for p in peeks]
+    if any(not cuts[0] < p <= cuts[1] for p in peeks):
+        raise ValueError(f"peeks {peeks} must lie in the first piece ({cuts[0]}, {cuts[1]}]")
+    if lanes != 1:  # a long track's lanes restart their sums: the peeks as pieces of their own
+        return np.vstack([np.concatenate([sums(zt, xt, base, dx, cuts)]
+                                         + [sums(zt, xt, base, dx, [cuts[0], p]) for p in peeks])
+                          for zt, xt in zip(zs, x0s, strict=True)])
     z = np.ascontiguousarray(np.concatenate(zs), dtype=float)
-    pieces = len(cuts) - 1
+    pieces = len(cuts) - 1 + len(peeks)
     ev_i, _, ev_slot = _events(starts, counted, cuts)  # the one lane's events, in order
+    # a peek before the flush at its step (the sum of the steps before it), in order
+    order = np.argsort(peeks, kind="stable")
+    at = np.searchsorted(ev_i, np.take(peeks, order), side="left")
+    ev_i = np.insert(ev_i, at, np.take(peeks, order))
+    ev_slot = np.insert(ev_slot, at, -2 - (len(cuts) - 1 + order))
     out = np.zeros(len(zs) * pieces)
     # lane 0 starts from the true state; each row summed on its own, not by a BLAS product
     # whose rounding can depend on how many rows it is given
@@ -232,7 +250,8 @@ def sums_many(zs, x0s, base, dx, cuts) -> np.ndarray:
         for t0 in range(0, len(zs), LANES):
             real = list(range(t0, min(t0 + LANES, len(zs))))
             tracks = real + [t0] * (LANES - len(real))
-            ev = sorted(((i, j, t * pieces + slot if slot >= 0 else -1)
+            ev = sorted(((i, j, t * pieces + slot if slot >= 0 else -1 if slot == -1
+                          else -2 - (t * pieces - 2 - slot))
                          for j, t in enumerate(real) for i, slot in zip(ev_i, ev_slot)),
                         key=lambda e: e[0])  # stable: each track's events keep their order
             ev = np.array(ev, dtype=np.int64).reshape(-1, 3)

@@ -747,15 +747,24 @@ def _scaled_to(profile: Profile, target: float, current: float, unit: str) -> Pr
     return _scaled(profile, factor, iri_scale=factor, iri_target=(target, unit))
 
 
-def _scaled_to_iri_many(profiles, targets, unit: str = "m/km") -> list[Profile]:
+def _scaled_to_iri_many(profiles, targets, unit: str = "m/km", to=None):
     """:func:`scale_to_iri` (default options) of profiles on one set of stations, their
-    IRIs computed in one call (:func:`vbictl.profiles.roughness._iri_values`)."""
+    IRIs computed in one call (:func:`vbictl.profiles.roughness._iri_values`).
+
+    ``to``: stations; then also the scaled profiles' IRIs (in ``unit``) from their start
+    to each, ``(profiles, len(to))``, from the same run (the filter is linear: the scale
+    factor times the raw profile's)."""
     from .roughness import _iri_values
 
     targets = [check.positive("target", t) for t in targets]
-    currents = _iri_values(profiles, unit=unit)
-    return [_scaled_to(p, t, float(c), unit) for p, t, c in zip(profiles, targets, currents,
-                                                                  strict=True)]
+    currents = _iri_values(profiles, unit=unit, to=to)
+    if to is not None:
+        currents, partial = currents
+    scaled = [_scaled_to(p, t, float(c), unit) for p, t, c in zip(profiles, targets, currents,
+                                                                    strict=True)]
+    if to is None:
+        return scaled
+    return scaled, partial * np.array([q.metadata["iri_scale"] for q in scaled])[:, None]
 
 
 def profile_library(iris: Sequence[float], wavinesses: Sequence[float], realisations: int, *,

@@ -310,13 +310,18 @@ class _Run:
         u = (z[:, self.base:] - z[:, :-self.base]) / (self.base * self.dx)
         return _suspension_slopes(u, self.x0, _modes(self.dx))
 
-    def sums(self, cuts) -> np.ndarray:
-        """Sums over the steps ``[cuts[p], cuts[p + 1])``, shape (tracks, len(cuts) - 1)."""
+    def sums(self, cuts, peeks=()) -> np.ndarray:
+        """Sums over the steps ``[cuts[p], cuts[p + 1])``, shape (tracks, len(cuts) - 1),
+        then over ``[cuts[0], peeks[k])`` for each of ``peeks`` (in the first piece): the
+        sums of an index and of its first stretches from one run."""
         kernel = self._compiled()
         if kernel is not None:
-            return kernel.sums_many(self.z, self.x0, self.base, self.dx, cuts)
+            return kernel.sums_many(self.z, self.x0, self.base, self.dx, cuts, peeks)
         cuts = np.asarray(cuts, dtype=np.int64)
-        return np.add.reduceat(self.slopes()[:, :cuts[-1]], cuts[:-1], axis=1)
+        slopes = self.slopes()
+        return np.concatenate([np.add.reduceat(slopes[:, :cuts[-1]], cuts[:-1], axis=1)]
+                              + [slopes[:, cuts[0]:p].sum(axis=1, keepdims=True)
+                                 for p in peeks], axis=1)
 
 
 def _init_state(z, dx: float, init: str) -> np.ndarray:
@@ -677,15 +682,27 @@ def iri(profile: Profile, *, segment_length: float | None = None, start: float |
                      segment_length=segment_length)
 
 
-def _iri_values(profiles, *, start=None, over=None, unit: str = "m/km") -> np.ndarray:
+def _iri_values(profiles, *, start=None, over=None, unit: str = "m/km", to=None):
     """:func:`iri` ``.value`` (default options) of each of many tracks on one set of
     stations, in one call: each track is filtered as it is alone, so the values are
-    those of :func:`iri`, without its per-call set-up and result."""
+    those of :func:`iri`, without its per-call set-up and result.
+
+    ``to``: stations; then also ``(tracks, len(to))``, the IRIs counted from the same
+    start to each of them (:func:`iri` with ``over=(over[0], to[k])``, to rounding), from
+    the same run: a study's road scaled over its whole length and its stretch crossed.
+    """
     factor = _unit_factor(unit)
     run, steps, _, end = _simulate(profiles, start=start, init="e1926", moving_average=True,
                                    backend="auto")
     lo, hi, _, _ = _count_range(steps, over, end)
-    return run.sums([lo, hi])[:, 0] / (hi - lo) * factor
+    if to is None:
+        return run.sums([lo, hi])[:, 0] / (hi - lo) * factor
+    first = None if over is None else over[0]
+    ends = [_count_range(steps, (first, e), end)[1] for e in to]
+    if any(h > hi for h in ends):
+        raise ValueError(f"to={list(to)} must end within over={over!r}")
+    sums = run.sums([lo, hi], ends)
+    return sums[:, 0] / (hi - lo) * factor, sums[:, 1:] / (np.array(ends) - lo) * factor
 
 
 def mri(left: Profile, right: Profile, *, segment_length: float | None = None,
