@@ -246,12 +246,13 @@ class RoadSamples:
     :func:`member_tables` are 48 bytes a node and axle a member (140 kB at 2,880 steps
     and 3 axles), written once and read once a crossing -- a Monte Carlo sample's fill was
     35 us and its crossing 20 us slower than on a shared road. The samples are 16 bytes a
-    sample. :meth:`tables` makes the tables for the kernels that read them."""
+    sample (the slopes formed where they are read). :meth:`tables` makes the tables for
+    the kernels that read them."""
 
     # a member's row each: a kernel lane reads its own member's samples in order (members
     # last, the rows' transposition cost more than the tables' fill)
     elevation: np.ndarray  # (B, samples): the members' elevations
-    slope: np.ndarray      # (B, samples - 1): (e[k + 1] - e[k]) / dx, as slope_at forms it
+    dx: float              # their spacing: a slope is (e[k + 1] - e[k]) / dx, as slope_at
     k: np.ndarray          # (3, S, na) int64: each stage point's sample interval
     frac: np.ndarray       # (3, S, na): its fraction of the way along it
     ratio: np.ndarray      # (na,): each axle's speed ratio
@@ -270,15 +271,13 @@ def road_samples(profiles, xs, axles, backend="numpy") -> RoadSamples | None:
     Carlo's realisations), or None (a smooth road among them, or several grids): their
     tables then. The intervals and fractions are :func:`member_tables`' own, and the
     slopes its ``rise / dx``, so ``r = e[k] + frac (e[k + 1] - e[k])`` and
-    ``g = slope[k] ratio`` are the tables' values (to rounding where a kernel fuses the
-    product and the sum)."""
+    ``g = (e[k + 1] - e[k]) / dx ratio`` are the tables' values (to rounding where a kernel
+    fuses the product and the sum)."""
     if any(p is None for p in profiles) or len({(p.start, p.dx, len(p)) for p in profiles}) > 1:
         return None
     k, frac, k0, k1 = _stage_intervals(profiles[0], xs, axles)
     e = np.stack([p.elevation[k0:k1] for p in profiles])
-    slope = np.diff(e, axis=1)
-    slope /= profiles[0].dx
-    return RoadSamples(e, slope, np.ascontiguousarray(k, dtype=np.int64),
+    return RoadSamples(e, float(profiles[0].dx), np.ascontiguousarray(k, dtype=np.int64),
                        np.ascontiguousarray(frac, dtype=float),
                        np.ascontiguousarray(axles[1], dtype=float), list(profiles), xs, axles,
                        backend)

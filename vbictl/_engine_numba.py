@@ -1091,7 +1091,8 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
 
     def road_lines(x, stages=(0, 1, 2)):
         """A member's road at the step's stage points, from its samples: the elevation
-        ``e[k] + frac (e[k+1] - e[k])`` and rate ``slope[k] ratio``, as member_tables."""
+        ``e[k] + frac (e[k+1] - e[k])`` and rate ``(e[k+1] - e[k]) / dx ratio``, as
+        member_tables."""
         if not samples:
             return []
         out = []
@@ -1099,7 +1100,7 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
             for i in range(na):
                 kk = f"ki{s}_{i}"
                 out += [f"r{s}_{i}{x}, g{s}_{i}{x} = road_at(R[b{x}, {kk}], R[b{x}, {kk} + 1], "
-                        f"G[b{x}, {kk}], fr{s}_{i}, qr{i})"]
+                        f"dxr, fr{s}_{i}, qr{i})"]
         return out
 
     def step(coupled, x):
@@ -1140,14 +1141,16 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
                + [("clmax", i, "cl_max") for i in range(na)]
                + [("clmin", i, "cl_min") for i in range(na)]
                + [("almax", a, "al_max") for a in range(n_acc)])
-    # with the road as samples, R and G are the members' elevations and slopes (B,
-    # samples), and KI, FR, QR where the stage points lie: (3, S, na) intervals and fractions,
-    # the axles' speed ratios
+    # with the road as samples, R is the members' elevations (B, samples) and G their
+    # spacing (1,): the slopes are formed where they are read (a pass over the samples and
+    # half the kernel's reads fewer); KI, FR, QR where the stage points lie: (3, S, na)
+    # intervals and fractions, the axles' speed ratios
     lines = ["def kernel(h, PHI, DPHI, R, G, phi_out, Minv, CM, KM, spd, V, A, W, y, window,",
              "           coupled, w_max, w_min, w_wmax, w_wmin, c_max, c_min, a_max, cl_max,",
              "           cl_min, al_max" + (", KI, FR, QR):" if samples else "):"),
              "    S = h.size"]
     lines += [f"    qr{i} = QR[{i}]" for i in range(na) if samples]
+    lines += ["    dxr = G[0]"] if samples else []
     lines += [f"    po{o}_{j} = phi_out[{o}, {j}]" for o in range(n_out) for j in range(n)]
     lines += [f"    for b0 in range(0, y.shape[1], {lanes}):"]
     load = []
@@ -1186,8 +1189,9 @@ def _gen_source(n, nv, na, n_out, n_acc, per_member_profile, lanes, vpat, apat):
         # values, bit for bit, leaves of the kernel's sums. LLVM inlines the function; the
         # flags are the instructions' own.
         lines += ["", "", "@njit(cache=True, nogil=True, error_model='numpy', fastmath=False)",
-                  "def road_at(e0, e1, slope, frac, ratio):",
-                  "    return e0 + frac * (e1 - e0), slope * ratio"]
+                  "def road_at(e0, e1, dx, frac, ratio):",
+                  "    rise = e1 - e0",
+                  "    return e0 + frac * rise, (rise / dx) * ratio"]
     return "\n".join(lines) + "\n"
 
 
@@ -1302,8 +1306,8 @@ def _special_call(P, window, key):
     coupled = np.any(P.phi != 0, axis=(0, 2, 3)) | np.any(P.dphi != 0, axis=(0, 2, 3))
     road = ()
     if per_member == ROAD_SAMPLES:  # the members' samples, a row each, and the points
-        R, G = ((a if Bpad == B else np.take(a, take, axis=0))
-                for a in (P.road.elevation, P.road.slope))
+        R = P.road.elevation if Bpad == B else np.take(P.road.elevation, take, axis=0)
+        G = np.array([P.road.dx])
         road = (P.road.k, P.road.frac, P.road.ratio)
     elif per_member:
         R, G = batch_last(P.r, 2), batch_last(P.g, 2)  # (3, S, na, Bpad)
@@ -1476,7 +1480,7 @@ def _dummy_problem(key=None):
     if per_member == ROAD_SAMPLES:  # two samples a member, every stage point on the first
         from ._crossing import RoadSamples
 
-        road, r = RoadSamples(np.zeros((B, 2)), np.zeros((B, 1)),
+        road, r = RoadSamples(np.zeros((B, 2)), 1.0,
                               np.zeros((3, S, na), dtype=np.int64), np.zeros((3, S, na)),
                               np.ones(na), [], None, None, "numpy"), None
     return EngineProblem(
