@@ -246,17 +246,25 @@ def sums_many(zs, x0s, base, dx, cuts, peeks=()) -> np.ndarray:
     # whose rounding can depend on how many rows it is given
     w0 = np.ascontiguousarray((np.asarray(x0s, dtype=float)[:, None, :] * to_w).sum(axis=-1))
     kernel = _kernel(LANES, False, exact=True)
+
+    def side_by_side(lanes):
+        """The events of ``lanes`` tracks, stably by step (each track's keep their order):
+        ``(steps, lanes, slots of lane 0's track at 0)``, the same for every call."""
+        order = np.argsort(np.tile(ev_i, lanes), kind="stable")
+        return (np.tile(ev_i, lanes)[order], np.repeat(np.arange(lanes), ev_i.size)[order],
+                np.tile(ev_slot, lanes)[order])
+
+    full = side_by_side(LANES)
     with slp_vectorized():
         for t0 in range(0, len(zs), LANES):
-            real = list(range(t0, min(t0 + LANES, len(zs))))
-            tracks = real + [t0] * (LANES - len(real))
-            ev = sorted(((i, j, t * pieces + slot if slot >= 0 else -1 if slot == -1
-                          else -2 - (t * pieces - 2 - slot))
-                         for j, t in enumerate(real) for i, slot in zip(ev_i, ev_slot)),
-                        key=lambda e: e[0])  # stable: each track's events keep their order
-            ev = np.array(ev, dtype=np.int64).reshape(-1, 3)
-            kernel(z, base, coef, w0[tracks], np.array(tracks, np.int64) * n, T,
-                   ev[:, 0].copy(), ev[:, 1].copy(), ev[:, 2].copy(), out)
+            real = min(LANES, len(zs) - t0)
+            tracks = np.arange(t0, t0 + LANES)
+            tracks[real:] = t0  # spare lanes refilter the first track and flush nothing
+            steps, lane, slot = full if real == LANES else side_by_side(real)
+            t = t0 + lane  # each event's track, whose pieces' slots start at t * pieces
+            slots = np.where(slot >= 0, t * pieces + slot,
+                             np.where(slot == -1, -1, -2 - (t * pieces - 2 - slot)))
+            kernel(z, base, coef, w0[tracks], tracks * n, T, steps, lane, slots, out)
     return out.reshape(len(zs), pieces)
 
 
