@@ -265,12 +265,15 @@ def test_a_batch_makes_its_members_starts_together_with_each_ones_bits(case, sta
         contact = _crossing.StartContact.of(bridge, vehicle, bridge_start)
         r0, g0 = _crossing.member_tables(roads, np.array([0.0]), contact.axles)
         lm = vehicle.linear_model()
-        together = contact.named_states(vehicle, lm.A.shape[0], r0[0], g0[0], SPEED, start,
-                                        bridge.modal_stiffness, lm.static_load)
-        for road_k, row in zip(roads, together, strict=True):
-            alone = vb.start_state(bridge, vehicle, road_k, SPEED, start=start,
-                                   bridge_start=bridge_start)
-            np.testing.assert_array_equal(row, alone)
+        speeds = SPEED * np.array([1.0, 1.5, 0.7, 1.0])  # a sweep's: one a road
+        for speed in (SPEED, speeds[:, None]):
+            together = contact.named_states(vehicle, lm.A.shape[0], r0[0], g0[0], speed,
+                                            start, bridge.modal_stiffness, lm.static_load)
+            for road_k, v, row in zip(roads, np.broadcast_to(speed, (4, 1))[:, 0], together,
+                                      strict=True):
+                alone = vb.start_state(bridge, vehicle, road_k, v, start=start,
+                                       bridge_start=bridge_start)
+                np.testing.assert_array_equal(row, alone)
     tilted = vb.start_state(bridge, vehicles[-1], roads[0], SPEED, start=start)
     assert tilted[bridge.n_modes * 2] == pytest.approx(
         vb.start_state(bridge, vehicles[0], roads[0], SPEED, start=start)[2 * bridge.n_modes]

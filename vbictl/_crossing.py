@@ -444,8 +444,9 @@ class StartContact:
 
     def named_states(self, vehicle, nv, r0, g0, speed, start, K, W, bridge_state=None):
         """:meth:`state` of a named ``start`` (a string) on several roads at once: ``r0``,
-        ``g0`` ``(P, na)``, one row per road; ``(P, 2 n + nv)``, each row the bits of
-        :meth:`state` on that road (the same operations row by row)."""
+        ``g0`` ``(P, na)``, one row per road, ``speed`` a float or ``(P, 1)``, one per
+        road; ``(P, 2 n + nv)``, each row the bits of :meth:`state` on that road at that
+        speed (the same operations row by row)."""
         n = self.n
         if bridge_state is not None:
             q, qd = bridge_state[:n], bridge_state[n:]

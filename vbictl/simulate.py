@@ -1044,25 +1044,25 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     W = np.stack([lm.static_load for lm in lm_distinct])[v_index]
     # A named start is one state per distinct vehicle, road, speed (and bridge, for
     # "equilibrium"): a sweep's grid repeats each many times, so each is made once; and
-    # the roads of one vehicle, speed and bridge in one call (a Monte Carlo's members
-    # differ by their roads alone: one call, not one a member, ~10 us each)
-    named: dict = {}  # (vehicle, speed, start, bridge) -> {road: members}
+    # the roads and speeds of one vehicle (and bridge) in one call (a Monte Carlo's
+    # members differ by their roads alone, a sweep's by speeds: a call a member was ~10 us)
+    named: dict = {}  # (vehicle, start, bridge) -> {(road, speed): members}
     states: list = [None] * B
     for i, (b, v, p, s_, row, h) in enumerate(zip(bridge_list, vehicle_list, profile_list,
                                                   speeds, rows, how, strict=True)):
         if row is None and isinstance(h, str):
-            key = (id(v), float(s_), h, id(b) if h == "equilibrium" else None)
-            named.setdefault(key, {}).setdefault(road0[id(p)], []).append(i)
+            key = (id(v), h, id(b) if h == "equilibrium" else None)
+            named.setdefault(key, {}).setdefault((road0[id(p)], float(s_)), []).append(i)
         else:
             k = road0[id(p)]
             states[i] = contact.state(v, lms[i].A.shape[0], r0[0, k], g0[0, k], s_, row, h,
                                       b.modal_stiffness, lms[i].static_load)
     for group in named.values():
         i = next(iter(group.values()))[0]
-        roads = list(group)
+        roads = [k for k, _ in group]
         ys = contact.named_states(vehicle_list[i], lms[i].A.shape[0], r0[0, roads],
-                                  g0[0, roads], speeds[i], how[i],
-                                  bridge_list[i].modal_stiffness, lms[i].static_load)
+                                  g0[0, roads], np.array([s_ for _, s_ in group])[:, None],
+                                  how[i], bridge_list[i].modal_stiffness, lms[i].static_load)
         for y, members_ in zip(ys, group.values()):
             for j in members_:
                 states[j] = y

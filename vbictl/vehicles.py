@@ -346,7 +346,7 @@ class SprungMass(Vehicle):
     def _equilibrium_states(self, zc: np.ndarray, zc_dot: np.ndarray) -> np.ndarray:
         if type(self).equilibrium_state is not SprungMass.equilibrium_state:  # a subclass's
             return super()._equilibrium_states(zc, zc_dot)
-        return np.stack([zc[:, 0], zc_dot[:, 0]], axis=1).astype(float)
+        return np.concatenate([zc[:, :1], zc_dot[:, :1]], axis=1)
 
 
 class MovingForce(Vehicle):
@@ -480,8 +480,8 @@ class QuarterCar(Vehicle):
     def _equilibrium_states(self, zc: np.ndarray, zc_dot: np.ndarray) -> np.ndarray:
         if type(self).equilibrium_state is not QuarterCar.equilibrium_state:  # a subclass's
             return super()._equilibrium_states(zc, zc_dot)
-        zc, zcd = zc[:, 0], zc_dot[:, 0]
-        return np.stack([zc, zcd, zc, zcd], axis=1).astype(float)
+        zc, zcd = zc[:, :1], zc_dot[:, :1]
+        return np.concatenate([zc, zcd, zc, zcd], axis=1)
 
 
 class GoldenCar(QuarterCar):
