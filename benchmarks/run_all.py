@@ -113,16 +113,16 @@ def timed(fn, repeat=3):
     return wall, cpu, out
 
 
-def alternated(fn, baseline, rounds=5):
-    """Best CPU times of ``fn`` and ``baseline`` run in turn ``rounds`` times: the two share
-    the machine's moments (on a shared host one core's speed drifted 1.7x within minutes,
-    and a study's first run after many objects were made also pays Python's full garbage
+def alternated(*fns, rounds=5):
+    """Best CPU time of each of ``fns`` run in turn ``rounds`` times: they share the
+    machine's moments (on a shared host one core's speed drifted 1.7x within minutes, and
+    a study's first run after many objects were made also pays Python's full garbage
     collection, ~0.2 s once)."""
-    a, b = [], []
+    times = [[] for _ in fns]
     for _ in range(rounds):
-        a.append(timed(fn, repeat=1)[1])
-        b.append(timed(baseline, repeat=1)[1])
-    return min(a), min(b)
+        for fn, t in zip(fns, times):
+            t.append(timed(fn, repeat=1)[1])
+    return tuple(min(t) for t in times)
 
 
 def capture_problem(fn):
@@ -554,19 +554,20 @@ def bench_studies(quick):
         studies.monte_carlo(n, scenario, seed=1)  # the engine's problems, to rerun alone
     finally:
         _engine.run = original
-    c_mc, c_eng = alternated(lambda: studies.monte_carlo(n, scenario, seed=1),
-                             lambda: [original(p, **kw) for p, kw in problems])
     # the floor of the per-seed contract (each sample is iso8608_profile of its own seed
-    # sequence): the engine plus the synthesis of the realisations, phases and inverse FFTs
+    # sequence): the engine plus the synthesis of the realisations -- their generators made
+    # as the study makes them, phases and FFTs -- timed in turn with the study and the engine
     from vbictl.profiles.iso8608 import _iso8608_profiles
 
     def synthesis():
-        seeds = [np.random.default_rng([1, k, 2000]) for k in range(n)]
+        seeds = [np.random.default_rng(studies._seed_words(1, k, 2000)) for k in range(n)]
         return _iso8608_profiles(scenario._length(scenario), scenario.profile_dx, seeds,
                                  [None] * n, gd0=1e-4, waviness=scenario.waviness,
                                  draw_all=False)
 
-    _, c_syn, _ = timed(synthesis, repeat=2)
+    c_mc, c_eng, c_syn = alternated(lambda: studies.monte_carlo(n, scenario, seed=1),
+                                    lambda: [original(p, **kw) for p, kw in problems],
+                                    synthesis)
     steps = problems[0][0].h.size
     rows = [row(name=f"studies: monte_carlo {n} x {steps} steps, a profile each",
                 baseline=f"engine alone {n / c_eng:.0f}/s", vbictl=f"{n / c_mc:.0f}/s",
