@@ -94,7 +94,9 @@ DEFAULT_CHUNK = 512
 #: (sets none of :data:`ROAD_PARAMETERS`): the road's tables are one for the batch, so a
 #: larger batch only spreads the fixed costs (grid, tables, references, PSDs) over more
 #: cells -- an 8,192-cell sweep ran 11,101 crossings/s in batches of 2,048, 10,534 in
-#: 4,096, 10,195 in 1,024 and 9,039 in 512. On dask, :data:`DEFAULT_CHUNK`.
+#: 4,096, 10,195 in 1,024 and 9,039 in 512. On dask too (a 32,768-cell sweep on 2
+#: workers, 2026-12-25: 1.38 s in batches of 2,048, 1.79 s in 512), within at least about
+#: four tasks a worker.
 SHARED_ROAD_CHUNK = 2048
 
 #: The metrics of a sweep: name -> (units, description).
@@ -561,11 +563,9 @@ def _run_cells(scenario, cells, options, *, chunk_size, client, checkpoint, show
         chunk_size = _Checkpoint.chunk_size_of(Path(checkpoint),
                                                _definition_hash(scenario, cells, options))
     if chunk_size is None:
-        # in process only: on a dask cluster the workers' batches share the machine's
-        # caches, and chunks of 512 ran faster there (a 32,768-cell sweep on 2 workers:
-        # 1.64 s in chunks of 512, 1.95 s in 2,048)
-        shared = client is None and all(params.keys().isdisjoint(ROAD_PARAMETERS)
-                                        for params in cells)
+        # on a dask cluster as in process (an earlier engine, whose fixed costs a batch were
+        # other, had run a 32,768-cell sweep on 2 workers faster in chunks of 512)
+        shared = all(params.keys().isdisjoint(ROAD_PARAMETERS) for params in cells)
         chunk_size = SHARED_ROAD_CHUNK if shared else DEFAULT_CHUNK
         if client is not None:  # at least about four tasks per worker, to balance the load
             workers = max(1, len(client.scheduler_info()["workers"]))
