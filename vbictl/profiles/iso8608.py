@@ -483,7 +483,9 @@ def iso8608_profile(length: float, dx: float, *, road_class: str | None = None,
         Default :data:`ISO8608_BAND` ``(0.011, 2.83)`` with ``n_max`` lowered to
         Nyquist when ``dx > 0.177`` m.
     seed : int, numpy.random.Generator or None
-        Source of the phases; equal seeds give equal profiles.
+        Source of the phases; equal seeds give equal profiles, sample for sample, on
+        every platform and with or without numba (the phase factors are IEEE
+        arithmetic of our own, not the C library's ``cos`` and ``sin``).
     which : {"mean", "lower", "upper"}
         Class value used with ``road_class``.
     start : float
