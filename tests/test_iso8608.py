@@ -112,37 +112,46 @@ def test_compiled_harmonic_coefficients_equal_numpys_bit_for_bit(monkeypatch, kw
     from vbictl.profiles import _iso8608_numba, iso8608
 
     _iso8608_numba.compile_spec()
-    assert iso8608._same_bits(_iso8608_numba.phase_coefficients)
+    assert iso8608._same_bits(_iso8608_numba)
     monkeypatch.setattr(iso8608, "SYNTHESIS_BYTES", 1 << 16)  # several blocks
     seeds = [0, 7, [3, 4, 2000], 2**40]
     for length, dx in [(40.0, 0.02), (20.0, 0.5)]:  # class C: chirp z-transform, inverse FFT
         def made(compiled):
-            monkeypatch.setattr(iso8608, "_compiled_phases", lambda: compiled)
+            monkeypatch.setattr(iso8608, "_compiled_synthesis", lambda: compiled)
             return iso8608._iso8608_profiles(length, dx, [np.random.default_rng(s) for s in seeds],
                                              [None] * 4, **kwargs)
 
-        fast, slow = made(_iso8608_numba.phase_coefficients), made(None)
+        fast, slow = made(_iso8608_numba), made(None)
         for a, b in zip(fast, slow):
             np.testing.assert_array_equal(a.elevation, b.elevation)
 
 
 def test_compiled_harmonics_are_left_out_where_their_bits_differ(monkeypatch):
     # a compiler that fused multiply-adds would round otherwise: numpy then forms the
-    # coefficients, whether or not the loop is compiled
+    # coefficients and the chirp's last product, whether or not the loops are compiled
+    from types import SimpleNamespace
+
     pytest.importorskip("numba")
     from vbictl.profiles import _iso8608_numba, iso8608
 
     _iso8608_numba.compile_spec()
     monkeypatch.setattr(iso8608, "_COMPILED_SAME_BITS", None)
-    assert iso8608._compiled_phases() is _iso8608_numba.phase_coefficients
+    assert iso8608._compiled_synthesis() is _iso8608_numba
 
-    def fused(u, first, weights, taylor, coef):
-        _iso8608_numba.phase_coefficients(u, first, weights, taylor, coef)
-        coef[0, 1] = np.nextafter(coef[0, 1], np.inf)  # one bit
+    def one_bit_off(kernel):
+        def changed(*args):
+            kernel(*args)
+            out = args[-1]
+            out[0, 1] = np.nextafter(out[0, 1], np.inf)
+        return changed
 
-    assert not iso8608._same_bits(fused)
+    for name in ("phase_coefficients", "chirp_real"):
+        fused = SimpleNamespace(phase_coefficients=_iso8608_numba.phase_coefficients,
+                                chirp_real=_iso8608_numba.chirp_real)
+        setattr(fused, name, one_bit_off(getattr(_iso8608_numba, name)))
+        assert not iso8608._same_bits(fused), name
     monkeypatch.setattr(iso8608, "_COMPILED_SAME_BITS", False)
-    assert iso8608._compiled_phases() is None
+    assert iso8608._compiled_synthesis() is None
 
 
 def test_profiles_scaled_together_equal_each_scaled_alone():

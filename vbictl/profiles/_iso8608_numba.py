@@ -1,17 +1,18 @@
 """The random-phase harmonics' coefficients as one compiled loop (optional: numba).
 
 Private, and imported only where numba is installed: :func:`vbictl.profiles.iso8608.
-_realisations` calls :func:`phase_coefficients` once it is compiled. A harmonic's
+_realisations` calls :func:`phase_coefficients` (and :func:`chirp_real`) once they are
+compiled. A harmonic's
 coefficient is ``w exp(2 pi i u)`` for its uniform draw ``u`` and complex weight ``w``;
 the C library's ``cos`` and ``sin`` (numpy's complex exp) take ~25-45 ns a harmonic,
 55-90 us for a realisation's 2,063 harmonics (1 in spacing, a 75 m road). This loop
 evaluates the same polynomials as :func:`vbictl.profiles.iso8608._unit_turns` (a quarter
 turn reduction and Taylor series, no library call), which LLVM vectorises: ~1.5 ns a
 harmonic. Both are IEEE products and sums in the same order, so they give the same bits on
-any platform; :func:`vbictl.profiles.iso8608._compiled_phases` checks that once a process
+any platform; :func:`vbictl.profiles.iso8608._compiled_synthesis` checks that once a process
 (a compiler that fused multiply-adds would round otherwise) before it uses the loop.
 
-It compiles in well under a second, once per installation (``vbictl warmup`` covers
+They compile in well under a second, once per installation (``vbictl warmup`` covers
 it); until then numpy forms the coefficients and a background process compiles it
 (:mod:`vbictl._jit`).
 """
@@ -71,15 +72,39 @@ def phase_coefficients(u, first, weights, taylor, coef):  # pragma: no cover - c
             out[2 * j + 1] = cos * wi + sin * wr
 
 
+@njit(cache=True, nogil=True, error_model="numpy")
+def chirp_real(y, first, chi, out):  # pragma: no cover - compiled
+    """``out[i, j] = Re(y[i, first + j] chi_j)``: the chirp z-transform's last product.
+
+    ``y`` ``(>= g, 2 L)``: the inverse FFT's complex values viewed as pairs of floats;
+    ``chi`` ``(2, n)``: the output chirp's real and imaginary rows; ``out`` ``(g, n)``.
+    numpy's ``y.real * chi.real - y.imag * chi.imag`` in one pass over the strided view
+    (three passes and two temporaries there, 12 of a realisation's ~80 us).
+    """
+    n = out.shape[1]
+    for i in range(out.shape[0]):
+        row = y[i, 2 * first:2 * (first + n)]
+        o = out[i]
+        for j in range(n):
+            o[j] = row[2 * j] * chi[0, j] - row[2 * j + 1] * chi[1, j]
+
+
 def dummy_args():
     """Arguments of :func:`phase_coefficients`'s one signature, the types ``_realisations``
     passes: C arrays of float64 and an ``int`` first harmonic."""
     return np.zeros((1, 1)), 0, np.zeros((2, 1)), np.zeros(17), np.zeros((1, 2))
 
 
+def chirp_dummy_args():
+    """Arguments of :func:`chirp_real`'s one signature."""
+    return np.zeros((1, 2)), 0, np.zeros((2, 1)), np.zeros((1, 1))
+
+
 def compile_spec(spec: dict | None = None) -> None:
-    """Compile :func:`phase_coefficients` (or load it from numba's cache)."""
+    """Compile :func:`phase_coefficients` and :func:`chirp_real` (or load them from numba's
+    cache)."""
     phase_coefficients(*dummy_args())
+    chirp_real(*chirp_dummy_args())
 
 
 def common_specs() -> list[tuple[str, dict]]:

@@ -354,12 +354,13 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
         length, chi_k, kernel, chi_j = plan
         weighted = amplitude[inner] * chi_k
         weights[0], weights[1] = weighted.real, weighted.imag
+        chi_rows = np.stack([chi_j.real, chi_j.imag])
         columns = first + length
     out = np.empty((len(rngs), n_samples))
     block = max(1, min(len(rngs), SYNTHESIS_BYTES // (16 * columns)))
     coef = np.zeros((block, columns), dtype=complex)
     turns = np.empty((block, draw))
-    compiled = _compiled_phases()
+    compiled = _compiled_synthesis()
     for b0 in range(0, len(rngs), block):
         group = rngs[b0:b0 + block]
         g = len(group)
@@ -367,7 +368,8 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
         for row, rng in zip(turns, group):
             rng.random(out=row)
         if compiled is not None:  # the same bits, ~10x faster
-            compiled(turns[:g], first, weights, _QUARTER_TURN_TAYLOR, coef.view(float))
+            compiled.phase_coefficients(turns[:g], first, weights, _QUARTER_TURN_TAYLOR,
+                                        coef.view(float))
         elif inner.size:
             _weighted(turns[:g, first:first + inner.size], weights,
                       coef[:g, first:first + inner.size])
@@ -380,25 +382,31 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
             continue
         spectrum = fft.fft(coef[:g, first:], axis=-1)  # harmonic first + p in column p
         spectrum *= kernel
-        y = fft.ifft(spectrum, axis=-1, overwrite_x=True)[:, chi_k.size - 1:][:, :n_samples]
-        out[b0:b0 + g] = y.real * chi_j.real - y.imag * chi_j.imag  # Re(y chi_j)
+        y = fft.ifft(spectrum, axis=-1, overwrite_x=True)
+        if compiled is not None:  # Re(y chi_j), the same bits in one pass
+            compiled.chirp_real(y.view(float), chi_k.size - 1, chi_rows, out[b0:b0 + g])
+        else:
+            y = y[:, chi_k.size - 1:][:, :n_samples]
+            out[b0:b0 + g] = y.real * chi_j.real - y.imag * chi_j.imag  # Re(y chi_j)
         if sign is not None:
             out[b0:b0 + g] += sign[:, None] * (1.0 - 2.0 * (np.arange(n_samples) % 2))
     return out
 
 
-#: Whether the compiled coefficients were found equal to :func:`_weighted`'s in this
-#: process (None: not checked yet).
+#: Whether the compiled loops were found equal to numpy's in this process (None: not
+#: checked yet).
 _COMPILED_SAME_BITS = None
 
 
-def _compiled_phases():
-    """:func:`vbictl.profiles._iso8608_numba.phase_coefficients` once it is compiled (else it
-    starts compiling in the background), or None: numpy forms the coefficients.
+def _compiled_synthesis():
+    """:mod:`vbictl.profiles._iso8608_numba` once its loops are compiled (else they start
+    compiling in the background), or None: numpy forms the coefficients and the chirp's
+    last product.
 
-    Only where it gives :func:`_weighted`'s bits, checked once a process on turns at and
-    between the quarter-turn boundaries (a compiler that fused multiply-adds would round
-    otherwise), so that a seeded profile never depends on whether the loop was compiled."""
+    Only where they give numpy's bits (:func:`_weighted`'s, and ``y.real * chi.real -
+    y.imag * chi.imag``), checked once a process on turns at and between the quarter-turn
+    boundaries (a compiler that fused multiply-adds would round otherwise), so that a
+    seeded profile never depends on whether the loops were compiled."""
     global _COMPILED_SAME_BITS
     from .._backend import numba_available
 
@@ -407,25 +415,34 @@ def _compiled_phases():
     from .. import _jit
     from . import _iso8608_numba as kernels
 
-    if not _jit.ready_or_background(kernels.phase_coefficients, kernels.dummy_args(),
-                                    kernels.SPEC):
+    if not all([_jit.ready_or_background(kernels.phase_coefficients, kernels.dummy_args(),
+                                         kernels.SPEC),
+                _jit.ready_or_background(kernels.chirp_real, kernels.chirp_dummy_args(),
+                                         kernels.SPEC)]):
         return None
     if _COMPILED_SAME_BITS is None:
-        _COMPILED_SAME_BITS = _same_bits(kernels.phase_coefficients)
-    return kernels.phase_coefficients if _COMPILED_SAME_BITS else None
+        _COMPILED_SAME_BITS = _same_bits(kernels)
+    return kernels if _COMPILED_SAME_BITS else None
 
 
 def _same_bits(compiled) -> bool:
-    """Whether ``compiled`` forms :func:`_weighted`'s coefficients, bit for bit."""
+    """Whether the loops of ``compiled`` (a module like
+    :mod:`~vbictl.profiles._iso8608_numba`) give numpy's bits."""
     edges = np.arange(9) / 8.0
     u = np.concatenate([edges[:-1], np.nextafter(edges[1:], 0.0), np.nextafter(edges[:-1], 1.0),
                         np.random.default_rng(8608).random(229)])[None, :]
-    weights = np.random.default_rng(1).normal(size=(2, u.shape[1]))
+    rng = np.random.default_rng(1)
+    weights = rng.normal(size=(2, u.shape[1]))
     fast = np.zeros((1, u.shape[1]), dtype=complex)
     slow = fast.copy()
-    compiled(u, 0, weights, _QUARTER_TURN_TAYLOR, fast.view(float))
+    compiled.phase_coefficients(u, 0, weights, _QUARTER_TURN_TAYLOR, fast.view(float))
     _weighted(u, weights, slow)
-    return fast.tobytes() == slow.tobytes()
+    y = rng.normal(size=(3, 40)) + 1j * rng.normal(size=(3, 40))
+    chi = rng.normal(size=(2, 30))
+    product = np.empty((3, 30))
+    compiled.chirp_real(y.view(float), 7, chi, product)
+    numpy_product = y[:, 7:37].real * chi[0] - y[:, 7:37].imag * chi[1]
+    return fast.tobytes() == slow.tobytes() and product.tobytes() == numpy_product.tobytes()
 
 
 def _resolve_gd0(road_class, gd0, which) -> float:
