@@ -653,10 +653,10 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: StaticConvent
     dt : float, optional
         Largest time step (s), as in :func:`~vbictl.crossing_response`.
     chunk_size : int, optional
-        Cells per vectorised batch (default, in process, :data:`SHARED_ROAD_CHUNK` when no
-        cell sets a road parameter, :data:`ROAD_PARAMETERS`, else :data:`DEFAULT_CHUNK`;
-        on dask :data:`DEFAULT_CHUNK` or fewer, so that each worker gets about four tasks;
-        resuming a ``checkpoint``, the chunks it was started with).
+        Cells per vectorised batch (default :data:`SHARED_ROAD_CHUNK` when no cell sets a
+        road parameter, :data:`ROAD_PARAMETERS`, else :data:`DEFAULT_CHUNK`; on dask as
+        many or fewer, so that each worker gets about four tasks; resuming a
+        ``checkpoint``, the chunks it was started with).
     client : dask.distributed.Client, optional
         Run the chunks on this cluster (nothing is started implicitly).
     checkpoint : path, optional
