@@ -314,18 +314,21 @@ class Scenario:
             for (p, key), raw in zip(members, raws):
                 units.setdefault(p.iri_unit, []).append((p, key, raw))
             for unit, items in units.items():
-                # the stretch crossed, from station 0 (where the profile starts) to the
-                # span's end, as _run_chunk reads it, counted in the scaling's run
-                ends = [min(raw.end, float(p.approach) + float(p.span)) for p, _, raw in items]
+                # the stretch crossed, as _run_chunk reads it, counted in the scaling's
+                # run (both start at station 0, where a generated profile starts)
+                spans = [_crossed_stretch(raw, float(p.approach), float(p.span))
+                         for p, _, raw in items]
+                ends = [hi for _, hi in spans]
                 to = sorted(set(ends))
                 scaled, partial = _scaled_to_iri_many([raw for _, _, raw in items],
                                                       [p.iri for p, _, _ in items], unit, to=to)
                 out.update(zip([key for _, key, _ in items], scaled))
                 if crossed is not None:
                     m_km = _unit_factor("m/km") / _unit_factor(unit)
-                    for q, row, e, (p, _, _) in zip(scaled, partial, ends, items, strict=True):
+                    for q, row, span, (p, _, _) in zip(scaled, partial, spans, items,
+                                                       strict=True):
                         if not p.offset:  # a shifted road is another object, crossed elsewhere
-                            crossed[id(q)] = (q, (0.0, e), float(row[to.index(e)] * m_km))
+                            crossed[id(q)] = (q, span, float(row[to.index(span[1])] * m_km))
         return out
 
 
@@ -439,10 +442,8 @@ def _run_chunk(scenario, cells, options) -> dict:
             which = (id(profile), bridge.length, start)
             key = crossed.get(which)
             if key is None:
-                lo = (profile.start
-                      + max(0, math.ceil(-profile.start / profile.dx - 1e-9)) * profile.dx)
-                key = crossed[which] = (profile.start, profile.dx, len(profile), lo,
-                                        min(profile.end, start + bridge.length))
+                key = crossed[which] = (profile.start, profile.dx, len(profile),
+                                        *_crossed_stretch(profile, start, bridge.length))
             ranges.setdefault(key, {}).setdefault(id(profile), (profile, []))[1].append(i)
     for (_, _, _, lo, hi), distinct in ranges.items():
         roads = [p for p, _ in distinct.values()]
@@ -509,6 +510,14 @@ def _loglog(ln, j, q, below, above):
     ``(ln[j + 1], above)``, as :meth:`~vbictl.ProfileSpectrum.at` interpolates."""
     a, b = np.log(below), np.log(above)
     return np.exp(a + (b - a) / (ln[j + 1] - ln[j]) * (q - ln[j]))
+
+
+def _crossed_stretch(profile, bridge_start, length) -> tuple[float, float]:
+    """``(lo, hi)``: the stations of the road a crossing reports on (its IRI, its PSD): from
+    the vehicle's start, station 0 (the first sample at or after it, where an IRI run
+    starts), to the span's end."""
+    lo = profile.start + max(0, math.ceil(-profile.start / profile.dx - 1e-9)) * profile.dx
+    return lo, min(profile.end, bridge_start + length)
 
 
 def _crossed_roads(profiles, lo, hi):
