@@ -46,8 +46,8 @@ def _gen_source(lanes: int, write: bool) -> str:
     sums)`` -- at the iteration ``ev_i[e]`` (before it runs) the running sum of
     lane ``ev_lane[e]`` is added to ``sums[ev_slot[e]]`` (dropped when the slot
     is -1) and restarted; a slot ``-2 - k`` adds it to ``sums[k]`` and lets it run
-    on (a peek: the sum so far, from the same run). ``write=True``: ``kernel(z, base, coef, w0,
-    starts, T, out)`` stores every step's ``|y|`` instead: a step written by
+    on (a peek: the sum so far, from the same run). ``write=True``: ``kernel(z, base,
+    coef, w0, starts, T, out)`` stores every step's ``|y|`` instead: a step written by
     two lanes keeps the value of the lane that started first (it writes it at
     a later iteration), which is past its warm-up there.
     Lane ``j`` runs the steps ``starts[j] + i`` for ``i < T`` with the input

@@ -2,8 +2,8 @@
 
 Private, and imported only where numba is installed: :func:`vbictl.profiles.iso8608.
 _realisations` calls :func:`phase_coefficients` (and :func:`chirp_real`) once they are
-compiled. A harmonic's
-coefficient is ``w exp(2 pi i u)`` for its uniform draw ``u`` and complex weight ``w``;
+compiled. A harmonic's coefficient is ``w exp(2 pi i u)`` for its uniform draw ``u`` and
+complex weight ``w``;
 the C library's ``cos`` and ``sin`` (numpy's complex exp) take ~25-45 ns a harmonic,
 55-90 us for a realisation's 2,063 harmonics (1 in spacing, a 75 m road). This loop
 evaluates the same polynomials as :func:`vbictl.profiles.iso8608._unit_turns` (a quarter
@@ -35,9 +35,9 @@ def phase_coefficients(u, first, weights, taylor, coef):  # pragma: no cover - c
     ``u`` ``(g, draws)``: each realisation's uniform draws in [0, 1); ``weights`` ``(2,
     h)``: the complex weights (real, imaginary rows: contiguous loads, which LLVM
     vectorises where a column's strided ones it did not, 14 -> 1.5 ns) of harmonics
-    ``first..first+h-1``;
-    ``taylor`` ``(17,)``: :data:`vbictl.profiles.iso8608._QUARTER_TURN_TAYLOR`; ``coef``
-    ``(>= g, 2 columns)``: the complex coefficients viewed as pairs of floats. The
+    ``first..first+h-1``; ``taylor`` ``(17,)``:
+    :data:`vbictl.profiles.iso8608._QUARTER_TURN_TAYLOR`; ``coef`` ``(>= g, 2 columns)``:
+    the complex coefficients viewed as pairs of floats. The
     arithmetic of :func:`vbictl.profiles.iso8608._unit_turns` and ``_weighted``, step
     for step.
     """
@@ -78,8 +78,8 @@ def chirp_real(y, first, chi, out):  # pragma: no cover - compiled
 
     ``y`` ``(>= g, 2 L)``: the inverse FFT's complex values viewed as pairs of floats;
     ``chi`` ``(2, n)``: the output chirp's real and imaginary rows; ``out`` ``(g, n)``.
-    numpy's ``y.real * chi.real - y.imag * chi.imag`` in one pass over the strided view
-    (three passes and two temporaries there, 12 of a realisation's ~80 us).
+    :func:`vbictl.profiles.iso8608._chirp_real` in one pass over the strided view (numpy
+    makes three passes and two temporaries: 15 against 6 us a realisation).
     """
     n = out.shape[1]
     for i in range(out.shape[0]):

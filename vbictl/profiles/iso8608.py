@@ -318,6 +318,13 @@ def _weighted(u: np.ndarray, weights: np.ndarray, out: np.ndarray) -> None:
     out.imag = cos * wi + sin * wr
 
 
+def _chirp_real(y, first, chi, out) -> None:
+    """``out[i, j] = Re(y[i, first + j] chi_j)``, ``y`` complex values viewed as pairs of
+    floats and ``chi`` ``(2, n)`` rows (real, imaginary), as the compiled pass computes it."""
+    z = y.view(complex)[:, first:first + out.shape[1]]
+    out[:] = z.real * chi[0] - z.imag * chi[1]
+
+
 def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
                   draw_all=True) -> np.ndarray:
     """Elevations ``(len(rngs), n_samples)`` of random-phase realisations, one per generator.
@@ -383,11 +390,9 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
         spectrum = fft.fft(coef[:g, first:], axis=-1)  # harmonic first + p in column p
         spectrum *= kernel
         y = fft.ifft(spectrum, axis=-1, overwrite_x=True)
-        if compiled is not None:  # Re(y chi_j), the same bits in one pass
-            compiled.chirp_real(y.view(float), chi_k.size - 1, chi_rows, out[b0:b0 + g])
-        else:
-            y = y[:, chi_k.size - 1:][:, :n_samples]
-            out[b0:b0 + g] = y.real * chi_j.real - y.imag * chi_j.imag  # Re(y chi_j)
+        # Re(y chi_j), compiled: the same bits in one pass
+        (_chirp_real if compiled is None else compiled.chirp_real)(
+            y.view(float), chi_k.size - 1, chi_rows, out[b0:b0 + g])
         if sign is not None:
             out[b0:b0 + g] += sign[:, None] * (1.0 - 2.0 * (np.arange(n_samples) % 2))
     return out
@@ -403,8 +408,8 @@ def _compiled_synthesis():
     compiling in the background), or None: numpy forms the coefficients and the chirp's
     last product.
 
-    Only where they give numpy's bits (:func:`_weighted`'s, and ``y.real * chi.real -
-    y.imag * chi.imag``), checked once a process on turns at and between the quarter-turn
+    Only where they give numpy's bits (:func:`_weighted`'s and :func:`_chirp_real`'s),
+    checked once a process on turns at and between the quarter-turn
     boundaries (a compiler that fused multiply-adds would round otherwise), so that a
     seeded profile never depends on whether the loops were compiled."""
     global _COMPILED_SAME_BITS
@@ -439,9 +444,9 @@ def _same_bits(compiled) -> bool:
     _weighted(u, weights, slow)
     y = rng.normal(size=(3, 40)) + 1j * rng.normal(size=(3, 40))
     chi = rng.normal(size=(2, 30))
-    product = np.empty((3, 30))
+    product, numpy_product = np.empty((3, 30)), np.empty((3, 30))
     compiled.chirp_real(y.view(float), 7, chi, product)
-    numpy_product = y[:, 7:37].real * chi[0] - y[:, 7:37].imag * chi[1]
+    _chirp_real(y.view(float), 7, chi, numpy_product)
     return fast.tobytes() == slow.tobytes() and product.tobytes() == numpy_product.tobytes()
 
 
