@@ -93,12 +93,13 @@ def test_phase_factors_are_cos_and_sin_of_the_turns_to_the_last_bits():
     u = np.concatenate([edges[:-1], np.nextafter(edges[1:], 0.0), np.nextafter(edges[:-1], 1.0),
                         np.random.default_rng(0).random(100_000)])
     cos, sin = iso8608._unit_turns(u)
-    turn = 2 * np.pi * u.astype(np.longdouble)
-    if np.finfo(np.longdouble).eps >= np.finfo(float).eps:
-        pytest.skip("no extended precision here to check against")
+    if np.finfo(np.longdouble).eps < np.finfo(float).eps:  # x86's 80-bit long double
+        turn, tol = 2 * np.pi * u.astype(np.longdouble), 4e-16
+    else:  # doubles only (arm64, Windows): the library's own rounding of 2 pi u counts too
+        turn, tol = 2 * np.pi * u, 1e-15
     # 4e-16: a double's rounding of values up to 1 is 1.1e-16; the series and Horner add ~2
-    assert float(np.max(np.abs(cos - np.cos(turn)))) < 4e-16
-    assert float(np.max(np.abs(sin - np.sin(turn)))) < 4e-16
+    assert float(np.max(np.abs(cos - np.cos(turn)))) < tol
+    assert float(np.max(np.abs(sin - np.sin(turn)))) < tol
     # the quarter turns themselves are exact
     np.testing.assert_array_equal(cos[:8:2], [1.0, 0.0, -1.0, 0.0])
     np.testing.assert_array_equal(np.abs(sin[:8:2]), [0.0, 1.0, 0.0, 1.0])
