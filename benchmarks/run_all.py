@@ -555,15 +555,14 @@ def bench_studies(quick):
     finally:
         _engine.run = original
     # the floor of the per-seed contract (each sample is iso8608_profile of its own seed
-    # sequence): the engine plus the synthesis of the realisations -- their generators made
+    # sequence): the engine plus the synthesis of the realisations -- their seeds' draws
     # as the study makes them, phases and FFTs -- timed in turn with the study and the engine
     from vbictl.profiles.iso8608 import _iso8608_profiles
 
     def synthesis():
-        seeds = [np.random.default_rng(studies._seed_words(1, k, 2000)) for k in range(n)]
-        return _iso8608_profiles(scenario._length(scenario), scenario.profile_dx, seeds,
-                                 [None] * n, gd0=1e-4, waviness=scenario.waviness,
-                                 draw_all=False)
+        words = np.array([studies._seed_words(1, k, 2000) for k in range(n)])
+        return _iso8608_profiles(scenario._length(scenario), scenario.profile_dx, words,
+                                 [None] * n, gd0=1e-4, waviness=scenario.waviness)
 
     c_mc, c_eng, c_syn = alternated(lambda: studies.monte_carlo(n, scenario, seed=1),
                                     lambda: [original(p, **kw) for p, kw in problems],

@@ -125,11 +125,21 @@ def test_compiled_harmonic_coefficients_equal_numpys_bit_for_bit(monkeypatch, kw
         fast, slow = made(_iso8608_numba), made(None)
         for a, b in zip(fast, slow):
             np.testing.assert_array_equal(a.elevation, b.elevation)
+        # seed words: the compiled loop draws the generators' numbers itself (a study's way)
+        words = np.array([[3, 4, 2000], [0, 0, 0], [2**32 - 1, 9, 2000]], dtype=np.uint32)
+        alone = [iso8608._iso8608_profiles(length, dx, [np.random.default_rng(w)], [None],
+                                           draw_all=False, **kwargs)[0] for w in words]
+        for compiled in (_iso8608_numba, None):
+            monkeypatch.setattr(iso8608, "_compiled_synthesis", lambda c=compiled: c)
+            together = iso8608._iso8608_profiles(length, dx, words, [None] * 3, **kwargs)
+            for a, b in zip(together, alone):
+                np.testing.assert_array_equal(a.elevation, b.elevation)
 
 
 def test_compiled_harmonics_are_left_out_where_their_bits_differ(monkeypatch):
-    # a compiler that fused multiply-adds would round otherwise: numpy then forms the
-    # coefficients and the chirp's last product, whether or not the loops are compiled
+    # a compiler that fused multiply-adds would round otherwise (and numpy could change its
+    # generators' streams): numpy then forms the coefficients, the chirp's last product and
+    # the draws, whether or not the loops are compiled
     from types import SimpleNamespace
 
     pytest.importorskip("numba")
@@ -146,9 +156,10 @@ def test_compiled_harmonics_are_left_out_where_their_bits_differ(monkeypatch):
             out[0, 1] = np.nextafter(out[0, 1], np.inf)
         return changed
 
-    for name in ("phase_coefficients", "chirp_real"):
+    for name in ("phase_coefficients", "chirp_real", "uniform_draws"):
         fused = SimpleNamespace(phase_coefficients=_iso8608_numba.phase_coefficients,
-                                chirp_real=_iso8608_numba.chirp_real)
+                                chirp_real=_iso8608_numba.chirp_real,
+                                uniform_draws=_iso8608_numba.uniform_draws)
         setattr(fused, name, one_bit_off(getattr(_iso8608_numba, name)))
         assert not iso8608._same_bits(fused), name
     monkeypatch.setattr(iso8608, "_COMPILED_SAME_BITS", False)

@@ -1,5 +1,6 @@
 """Sweeps and Monte Carlo: every cell equals a direct crossing, dask and resume are exact."""
 
+import pickle
 from dataclasses import fields, replace
 
 import numpy as np
@@ -242,7 +243,27 @@ def test_generated_profiles_are_cached_within_bounds():
     assert len(s._cache) == studies.PROFILE_CACHE
     again = s.build(realisation=0)[2]  # evicted, generated again: the same road
     np.testing.assert_array_equal(again.elevation, first.elevation)
-    assert s.build(realisation=0)[2] is again  # and now cached
+    cached = s.build(realisation=0)[2]  # and now cached: the same object every time
+    assert s.build(realisation=0)[2] is cached
+    np.testing.assert_array_equal(cached.elevation, first.elevation)
+
+
+def test_the_cache_holds_rows_not_the_blocks_they_were_made_in():
+    # A chunk's realisations are rows of one block (scaled in one product, read by the
+    # engine and the PSD as views of it); the cache keeps its last PROFILE_CACHE profiles
+    # with samples of their own, so it holds 64 rows, not 64 chunks' blocks.
+    s = Scenario(span=20.0, approach=8.0, iri=100.0, profile_dx=0.5)
+    cells = [{"realisation": r} for r in range(3 * studies.PROFILE_CACHE)]
+    roads = [m[2] for m in s._build_many(cells)]
+    block = roads[0]._rows[0]
+    assert all(p._rows[0] is block for p in roads)  # one block, a row each
+    assert np.shares_memory(studies._stacked(roads), block)  # read without a copy
+    assert len(s._cache) == studies.PROFILE_CACHE
+    for key, p in s._cache.items():  # key[3]: the realisation (Scenario._key)
+        assert p._rows is None and p.elevation.base is None  # its own samples
+        np.testing.assert_array_equal(p.elevation, roads[key[3]].elevation)
+    assert pickle.loads(pickle.dumps(roads[0])).__dict__.keys() == {
+        "elevation", "dx", "start", "name", "metadata"}  # a pickled row: its samples alone
 
 
 def test_the_crossed_iri_comes_from_the_scaling_run(monkeypatch):

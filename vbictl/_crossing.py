@@ -30,6 +30,7 @@ from . import _validation as check
 from ._lti import indexed
 from .bridges import Bridge, LumpedBridge, SimplySupportedBeam
 from .profiles import Profile
+from .profiles.profile import _row_block
 from .vehicles import Vehicle
 
 __all__ = ["START_CONVENTIONS", "StartContact", "as_profile", "axle_layout", "breakpoints",
@@ -276,7 +277,12 @@ def road_samples(profiles, xs, axles, backend="numpy") -> RoadSamples | None:
     if any(p is None for p in profiles) or len({(p.start, p.dx, len(p)) for p in profiles}) > 1:
         return None
     k, frac, k0, k1 = _stage_intervals(profiles[0], xs, axles)
-    e = np.stack([p.elevation[k0:k1] for p in profiles])
+    found = _row_block(profiles)
+    if found is not None:  # rows of one synthesis: their block as it is, read from k0 on
+        block, a = found
+        e, k = block[a:a + len(profiles)], k + k0
+    else:
+        e = np.stack([p.elevation[k0:k1] for p in profiles])
     return RoadSamples(e, float(profiles[0].dx), np.ascontiguousarray(k, dtype=np.int64),
                        np.ascontiguousarray(frac, dtype=float),
                        np.ascontiguousarray(axles[1], dtype=float), list(profiles), xs, axles,

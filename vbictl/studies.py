@@ -55,6 +55,7 @@ from ._backend import resolve_backend
 from .bridges import STATIC_CONVENTIONS, SimplySupportedBeam
 from .metrics import AASHTO_IM, DAF_SENSES
 from .profiles import Profile
+from .profiles.profile import _stacked
 from .profiles.spectral import _psd_of_rows, _welch_at_bins
 from .profiles.spectral import _segments as _welch_segments
 from .simulate import START_CONVENTIONS, batch_crossings
@@ -233,7 +234,7 @@ class Scenario:
         # the scenario's own values once, a cell's where it sets them
         for values in [base, *(params for params in cells if params)]:
             for key in ("n_modes", "realisation", "seed"):  # counts: 1.7 modes is an error
-                if key in values:
+                if key in values and type(values[key]) is not int:  # an int is whole
                     _whole(key, values[key])
             if "start" in values:
                 check.choice("start", values["start"], START_CONVENTIONS)
@@ -267,9 +268,10 @@ class Scenario:
         missing = {key: ps[i] for key, i in last_use.items() if bases[key] is None}
         bases.update(self._generate(list(missing.values()), list(missing), crossed))
         # most recently used last; a Monte Carlo draws a new realisation per sample, so the
-        # cache is bounded (it held every profile: 24 KB a sample, 3 GB at 10^5)
-        for key in sorted(last_use, key=last_use.get):
-            self._cache[key] = bases[key]
+        # cache is bounded (it held every profile: 24 KB a sample, 3 GB at 10^5), and holds
+        # its profiles' own samples, not the blocks of the chunks they were made in
+        for key in sorted(last_use, key=last_use.get)[-PROFILE_CACHE:]:
+            self._cache[key] = bases[key]._detached()
         while len(self._cache) > PROFILE_CACHE:
             self._cache.pop(next(iter(self._cache)))
         return [p.profile if key is None
@@ -303,9 +305,13 @@ class Scenario:
                               []).append((p, key))
         out = {}
         for (length, dx, waviness), members in groups.items():
-            seeds = [np.random.default_rng(_seed_words(int(p.seed), int(p.realisation),
-                                                       round(1000 * waviness)))
+            words = [_seed_words(int(p.seed), int(p.realisation), round(1000 * waviness))
                      for p, _ in members]
+            # one uint32 array of the seeds' words where each is one (the synthesis then
+            # draws the generators' numbers without making them: ~13 us a sample), else
+            # the generators
+            seeds = (np.array(words) if all(isinstance(w, np.ndarray) for w in words)
+                     else [np.random.default_rng(w) for w in words])
             names = [f"ISO 8608 w={p.waviness:g} #{p.realisation}" for p, _ in members]
             # the generators are this call's own: only the phases that carry power are drawn
             raws = _iso8608_profiles(length, dx, seeds, names, gd0=1e-4, waviness=waviness,
@@ -315,9 +321,14 @@ class Scenario:
                 units.setdefault(p.iri_unit, []).append((p, key, raw))
             for unit, items in units.items():
                 # the stretch crossed, as _run_chunk reads it, counted in the scaling's
-                # run (both start at station 0, where a generated profile starts)
-                spans = [_crossed_stretch(raw, float(p.approach), float(p.span))
-                         for p, _, raw in items]
+                # run (both start at station 0, where a generated profile starts); on one
+                # sample grid it depends on the approach and span alone
+                stretch: dict = {}
+                for p, _, raw in items:
+                    which = (float(p.approach), float(p.span))
+                    if which not in stretch:
+                        stretch[which] = _crossed_stretch(raw, *which)
+                spans = [stretch[float(p.approach), float(p.span)] for p, _, _ in items]
                 ends = [hi for _, hi in spans]
                 to = sorted(set(ends))
                 scaled, partial = _scaled_to_iri_many([raw for _, _, raw in items],
@@ -436,13 +447,13 @@ def _run_chunk(scenario, cells, options) -> dict:
     # first sample at or after station 0, where the IRI run starts); the profiles of one
     # sample grid and range are filtered in one call
     ranges: dict = {}
-    crossed: dict = {}  # per distinct road, span and start
+    crossed: dict = {}  # per distinct sample grid, span and start (not per road)
     for i, (bridge, _, profile, _, start) in enumerate(members):
         if profile is not None:
-            which = (id(profile), bridge.length, start)
+            which = (profile.start, profile.dx, len(profile), bridge.length, start)
             key = crossed.get(which)
             if key is None:
-                key = crossed[which] = (profile.start, profile.dx, len(profile),
+                key = crossed[which] = (*which[:3],
                                         *_crossed_stretch(profile, start, bridge.length))
             ranges.setdefault(key, {}).setdefault(id(profile), (profile, []))[1].append(i)
     for (_, _, _, lo, hi), distinct in ranges.items():
@@ -528,7 +539,7 @@ def _crossed_roads(profiles, lo, hi):
     i0, i1 = profiles[0]._index_range(lo, hi)
     if i1 + 1 - i0 < 32:
         return None
-    return np.stack([profile.elevation[i0:i1 + 1] for profile in profiles])
+    return _stacked(profiles, i0, i1 + 1)
 
 
 def _crossed_psds(profiles, lo, hi):

@@ -24,6 +24,9 @@ import math
 import numpy as np
 from numba import njit
 
+from ._seeded_numba import dummy_args as draws_dummy_args
+from ._seeded_numba import uniform_draws
+
 #: What :mod:`vbictl._jit` needs to compile :func:`phase_coefficients` in a child process.
 SPEC = {"module": __name__, "kernel": "ISO 8608 phases"}
 
@@ -101,10 +104,11 @@ def chirp_dummy_args():
 
 
 def compile_spec(spec: dict | None = None) -> None:
-    """Compile :func:`phase_coefficients` and :func:`chirp_real` (or load them from numba's
-    cache)."""
+    """Compile :func:`phase_coefficients`, :func:`chirp_real` and the seeded draws'
+    :func:`~vbictl.profiles._seeded_numba.uniform_draws` (or load them from numba's cache)."""
     phase_coefficients(*dummy_args())
     chirp_real(*chirp_dummy_args())
+    uniform_draws(*draws_dummy_args())
 
 
 def common_specs() -> list[tuple[str, dict]]:

@@ -28,7 +28,7 @@ import numpy as np
 from scipy import fft
 
 from .. import _validation as check
-from .profile import Profile, _grid_size
+from .profile import Profile, _grid_size, _row_block
 from .spectral import ProfileSpectrum, octave_bands, profile_psd
 
 if TYPE_CHECKING:
@@ -330,18 +330,31 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
     """Elevations ``(len(rngs), n_samples)`` of random-phase realisations, one per generator.
 
     Each generator draws its phases as :func:`iso8608_profile` does for one profile, so a
-    row equals the profile of that seed. Only the harmonics inside the band carry power
-    (at 1 in spacing about one in seven): their phase factors alone are computed
-    (:func:`_unit_turns`), and with ``draw_all=False`` (generators that are not used
-    afterwards) only the phases up to the last of them are drawn -- the first values of a
-    longer draw. The sums run as batched FFT calls of at most :data:`SYNTHESIS_BYTES` of
-    coefficients, in one buffer that is zero outside the band once and overwritten inside
-    it for each block: the chirp z-transform of :func:`_chirp_plan` where it is cheaper
-    (short roads), else one inverse real FFT of the whole grid.
+    row equals the profile of that seed. ``rngs`` may also be a ``(G, W)`` ``uint32`` array,
+    each row the entropy words of ``np.random.default_rng(row)``, a generator of this
+    call's own (as with ``draw_all=False``): the compiled loop then draws those generators'
+    numbers itself, numpy's bits at ~1 ns a draw, without the generators (numpy's
+    ``default_rng`` and ``random`` took ~13 us a realisation).
+
+    Only the harmonics inside the band carry power (at 1 in spacing about one in seven):
+    their phase factors alone are computed (:func:`_unit_turns`), and with
+    ``draw_all=False`` (generators that are not used afterwards) only the phases up to the
+    last of them are drawn -- the first values of a longer draw. The sums run as batched FFT
+    calls of at most :data:`SYNTHESIS_BYTES` of coefficients, in one buffer that is zero
+    outside the band once and overwritten inside it for each block: the chirp z-transform of
+    :func:`_chirp_plan` where it is cheaper (short roads), else one inverse real FFT of the
+    whole grid.
     """
     m, amplitude = _amplitudes(n_samples, dx, gd, waviness, band, n0)
     size = amplitude.size
     used = np.flatnonzero(amplitude)
+    words = rngs if isinstance(rngs, np.ndarray) else None
+    if words is not None:
+        if words.dtype != np.uint32 or words.ndim != 2:
+            raise TypeError(f"seed words must be a 2-D uint32 array, got {words.dtype} "
+                            f"{words.shape}")
+        draw_all = False
+        counts = np.full(len(words), words.shape[1], dtype=np.int64)
     # the Nyquist harmonic's sign needs the last phase when it carries power
     draw = size if draw_all or amplitude[-1] != 0 else (int(used[-1]) + 1 if used.size else 0)
     inner = used[used < size - 1]
@@ -372,8 +385,11 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
         group = rngs[b0:b0 + block]
         g = len(group)
         # rng.uniform(0, 2 pi) is 0 + 2 pi u of the same doubles u: the phases in turns
-        for row, rng in zip(turns, group):
-            rng.random(out=row)
+        if words is not None and compiled is not None:
+            compiled.uniform_draws(group, counts[b0:b0 + g], turns)
+        else:
+            for row, rng in zip(turns, group):
+                (np.random.default_rng(rng) if words is not None else rng).random(out=row)
         if compiled is not None:  # the same bits, ~10x faster
             compiled.phase_coefficients(turns[:g], first, weights, _QUARTER_TURN_TAYLOR,
                                         coef.view(float))
@@ -408,10 +424,10 @@ def _compiled_synthesis():
     compiling in the background), or None: numpy forms the coefficients and the chirp's
     last product.
 
-    Only where they give numpy's bits (:func:`_weighted`'s and :func:`_chirp_real`'s),
-    checked once a process on turns at and between the quarter-turn
-    boundaries (a compiler that fused multiply-adds would round otherwise), so that a
-    seeded profile never depends on whether the loops were compiled."""
+    Only where they give numpy's bits (:func:`_weighted`'s and :func:`_chirp_real`'s, and
+    numpy's generators' draws), checked once a process on turns at and between the
+    quarter-turn boundaries (a compiler that fused multiply-adds would round otherwise), so
+    that a seeded profile never depends on whether the loops were compiled."""
     global _COMPILED_SAME_BITS
     from .._backend import numba_available
 
@@ -423,6 +439,8 @@ def _compiled_synthesis():
     if not all([_jit.ready_or_background(kernels.phase_coefficients, kernels.dummy_args(),
                                          kernels.SPEC),
                 _jit.ready_or_background(kernels.chirp_real, kernels.chirp_dummy_args(),
+                                         kernels.SPEC),
+                _jit.ready_or_background(kernels.uniform_draws, kernels.draws_dummy_args(),
                                          kernels.SPEC)]):
         return None
     if _COMPILED_SAME_BITS is None:
@@ -447,7 +465,13 @@ def _same_bits(compiled) -> bool:
     product, numpy_product = np.empty((3, 30)), np.empty((3, 30))
     compiled.chirp_real(y.view(float), 7, chi, product)
     _chirp_real(y.view(float), 7, chi, numpy_product)
-    return fast.tobytes() == slow.tobytes() and product.tobytes() == numpy_product.tobytes()
+    # the seeded draws: numpy's generators' own numbers (SeedSequence, PCG64, random())
+    words = np.array([[0, 0, 0], [2**32 - 1, 1, 2000], [12345, 2**31, 7]], dtype=np.uint32)
+    draws = np.empty((3, 41))
+    compiled.uniform_draws(words, np.full(3, 3, dtype=np.int64), draws)
+    numpy_draws = np.array([np.random.default_rng(w).random(41) for w in words])
+    return (fast.tobytes() == slow.tobytes() and product.tobytes() == numpy_product.tobytes()
+            and draws.tobytes() == numpy_draws.tobytes())
 
 
 def _resolve_gd0(road_class, gd0, which) -> float:
@@ -540,7 +564,9 @@ def _iso8608_profiles(length, dx, seeds, names, *, road_class=None, gd0=None,
                       n0=ISO8608_N0, draw_all=True) -> list[Profile]:
     """:func:`iso8608_profile` for each of ``seeds`` (with its ``names``), the
     realisations synthesised together (:func:`_realisations`, which says what
-    ``draw_all`` leaves out): equal to the profiles made one by one, sample for sample."""
+    ``draw_all`` leaves out): equal to the profiles made one by one, sample for sample.
+    ``seeds`` may be a ``(G, W)`` ``uint32`` array of entropy words, a row a seed
+    (``default_rng(row)``, drawn as with ``draw_all=False``)."""
     length = check.positive("length", length)
     dx = check.positive("dx", dx)
     waviness = check.positive("waviness", waviness)  # w <= 0 is no road spectrum
@@ -550,7 +576,8 @@ def _iso8608_profiles(length, dx, seeds, names, *, road_class=None, gd0=None,
     if band is None:
         band = (ISO8608_BAND[0], min(ISO8608_BAND[1], nyquist))
     lo, hi = _check_band(band, nyquist)
-    rngs = [_rng(seed) for seed in seeds]
+    # seed words (a uint32 array, a row each) go as they are: _realisations draws for them
+    rngs = seeds if isinstance(seeds, np.ndarray) else [_rng(seed) for seed in seeds]
     _grid_size(length, dx, "dx")  # refuses a unit mistake (1e11 samples) before allocating
     n_samples = int(np.floor(length / dx + 1e-9)) + 1
     if n_samples < 2:
@@ -561,8 +588,8 @@ def _iso8608_profiles(length, dx, seeds, names, *, road_class=None, gd0=None,
     # the rows of one synthesis, finite by construction (the profiles share its storage)
     return [Profile._trusted(z, dx, start, default if name is None else name,
                              {"gd0": gd, "waviness": waviness, "band": (lo, hi), "n0": n0,
-                              "road_class": road_class})
-            for z, name in zip(rows, names, strict=True)]
+                              "road_class": road_class}, rows=(rows, i))
+            for i, (z, name) in enumerate(zip(rows, names, strict=True))]
 
 
 #: The waviness range of a spectrum taken as ISO 8608-like (:attr:`ISO8608Fit.iso_like`).
@@ -780,15 +807,32 @@ def _scaled_to_iri_many(profiles, targets, unit: str = "m/km", to=None):
     factor times the raw profile's)."""
     from .roughness import _iri_values
 
-    targets = [check.positive("target", t) for t in targets]
+    for t in dict.fromkeys(targets):  # each distinct value's check once: a study repeats them
+        check.positive("target", t)
+    values = np.array(targets, dtype=float)
+    if values.shape != (len(profiles),):
+        raise ValueError(f"{len(profiles)} profiles need as many targets, got {values.shape}")
     currents = _iri_values(profiles, unit=unit, to=to)
     if to is not None:
         currents, partial = currents
-    scaled = [_scaled_to(p, t, float(c), unit) for p, t, c in zip(profiles, targets, currents,
-                                                                    strict=True)]
+    found = _row_block(profiles)
+    with np.errstate(divide="ignore", over="ignore"):
+        factors = values / currents
+    if found is None or not np.all((currents > 0) & np.isfinite(factors)):
+        # one by one: _scaled_to names a flat road, _scaled an infinite factor
+        scaled = [_scaled_to(p, float(t), float(c), unit)
+                  for p, t, c in zip(profiles, values, currents, strict=True)]
+        factors = np.array([q.metadata["iri_scale"] for q in scaled])
+    else:
+        # rows of one synthesis scaled as one block (a profile each was ~5 us a sample)
+        block, a = found
+        rows = block[a:a + len(profiles)] * factors[:, None]
+        scaled = [Profile._trusted(z, p.dx, p.start, p.name, {
+            **p.metadata, "iri_scale": float(f), "iri_target": (float(t), unit)}, rows=(rows, i))
+            for i, (z, p, f, t) in enumerate(zip(rows, profiles, factors, values))]
     if to is None:
         return scaled
-    return scaled, partial * np.array([q.metadata["iri_scale"] for q in scaled])[:, None]
+    return scaled, partial * factors[:, None]
 
 
 def profile_library(iris: Sequence[float], wavinesses: Sequence[float], realisations: int, *,

@@ -74,6 +74,31 @@ def _grid_size(length: float, dx: float, name: str) -> int:
 MAX_SAMPLES = 1e9
 
 
+def _row_block(profiles) -> tuple[np.ndarray, int] | None:
+    """``(block, a)`` when the profiles' samples are rows ``a, a + 1, ...`` of one block
+    (:attr:`Profile._rows`), in order; else None."""
+    rows = profiles[0]._rows if profiles else None
+    if rows is None:
+        return None
+    block, a = rows
+    for i, p in enumerate(profiles):
+        r = p._rows
+        if r is None or r[0] is not block or r[1] != a + i:
+            return None
+    return block, a
+
+
+def _stacked(profiles, i0: int = 0, i1: int | None = None) -> np.ndarray:
+    """Samples ``i0:i1`` of each profile, a row each: a view of their block where they are
+    consecutive rows of one (a Monte Carlo chunk's realisations: the copy of 12 MB a chunk
+    was ~4 us a sample, twice), else a new array."""
+    found = _row_block(profiles)
+    if found is not None:
+        block, a = found
+        return block[a:a + len(profiles), i0:i1]
+    return np.stack([p.elevation[i0:i1] for p in profiles])
+
+
 class Profile:
     """Road elevation sampled at a uniform spacing.
 
@@ -120,18 +145,42 @@ class Profile:
             raise TypeError(f"metadata must be a dict, got {type(metadata).__name__}")
         self.metadata = dict(metadata or {})
 
+    #: ``(block, i)`` where the samples are row ``i`` of the 2-D array ``block`` (the
+    #: realisations of one batched synthesis), else None: consumers of many profiles then
+    #: read their samples as one view of the block (:func:`_stacked`) rather than copy them
+    #: row by row. Nothing writes to a block; it stays writeable, as the arrays the
+    #: compiled kernels were compiled for (numba types a read-only array as another), while
+    #: each profile's row is read-only. Not pickled (a row would carry its whole block).
+    _rows: tuple | None = None
+
     @classmethod
     def _trusted(cls, elevation: np.ndarray, dx: float, start: float, name: str | None,
-                 metadata: dict) -> Profile:
+                 metadata: dict, rows: tuple | None = None) -> Profile:
         """A profile of samples vbictl made itself and gives away: a new 1-D float array of
         finite values, at least two, and a checked ``dx`` and ``start`` -- kept as they are,
         not checked and copied again (a Monte Carlo makes three profiles a sample, and
-        their checks were a tenth of its time outside the engine)."""
+        their checks were a tenth of its time outside the engine). ``rows``: ``(block, i)``
+        when ``elevation`` is ``block[i]`` (:attr:`_rows`)."""
         profile = cls.__new__(cls)
         elevation.setflags(write=False)
         profile.elevation, profile.dx, profile.start = elevation, dx, start
         profile.name, profile.metadata = name, metadata
+        if rows is not None:
+            profile._rows = rows
         return profile
+
+    def _detached(self) -> Profile:
+        """This profile, or a copy with samples of its own where they are a row of a block
+        (a cache of a few profiles then holds a few rows, not the chunks' blocks)."""
+        if self._rows is None:
+            return self
+        return Profile._trusted(self.elevation.copy(), self.dx, self.start, self.name,
+                                self.metadata)
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state.pop("_rows", None)  # the samples alone travel (pickle copies a view's data)
+        return state
 
     def _replace(self, elevation=None, dx=None, start=None, **metadata) -> Profile:
         """A new profile with some fields changed; name and metadata carried over."""
