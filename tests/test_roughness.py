@@ -210,6 +210,30 @@ def test_iri_values_to_stations_are_the_iri_over_each_stretch():
                                part, rtol=1e-12)
 
 
+@pytest.mark.parametrize("backend", ["numpy", "auto"])
+@pytest.mark.parametrize("start", [None, 1.0])
+def test_rows_of_one_block_are_filtered_as_their_own_copies(backend, start):
+    # a Monte Carlo chunk's roads are rows of one array, filtered end to end without being
+    # copied (start None: the block itself; 1 m on: its columns, copied as the list was):
+    # the same bits as the same profiles with samples of their own
+    from vbictl.profiles import iso8608, roughness
+
+    rows = iso8608._iso8608_profiles(60.0, 0.05, np.array([[5, k, 2000] for k in range(11)],
+                                                          dtype=np.uint32), [None] * 11, gd0=1e-4)
+    assert np.shares_memory(roughness._check_tracks(rows)[0], rows[0]._rows[0])  # no copy
+    alone = [p._detached() for p in rows]
+    assert all(p._rows is None for p in alone)
+    for got, ref in zip(roughness._iri_values(rows, start=start, to=[30.0]),
+                        roughness._iri_values(alone, start=start, to=[30.0])):
+        np.testing.assert_array_equal(got, ref)
+    run, steps, _, _ = roughness._simulate(rows, start=start, init="e1926", moving_average=True,
+                                           backend=backend)
+    ref, _, _, _ = roughness._simulate(alone, start=start, init="e1926", moving_average=True,
+                                       backend=backend)
+    np.testing.assert_array_equal(run.sums([0, steps.n]), ref.sums([0, steps.n]))
+    np.testing.assert_array_equal(run.x0, ref.x0)  # the initial slopes, vectorised
+
+
 @needs_numba
 def test_lane_layout_invariants():
     from vbictl.profiles._iri_numba import LANES, layout

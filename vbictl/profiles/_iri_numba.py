@@ -233,7 +233,10 @@ def sums_many(zs, x0s, base, dx, cuts, peeks=()) -> np.ndarray:
         return np.vstack([np.concatenate([sums(zt, xt, base, dx, cuts)]
                                          + [sums(zt, xt, base, dx, [cuts[0], p]) for p in peeks])
                           for zt, xt in zip(zs, x0s, strict=True)])
-    z = np.ascontiguousarray(np.concatenate(zs), dtype=float)
+    # the tracks end to end: rows of one C array already are (a Monte Carlo chunk's roads,
+    # whose copy was ~5 us a sample)
+    z = (zs.reshape(-1) if isinstance(zs, np.ndarray) and zs.flags.c_contiguous
+         and zs.dtype == float else np.ascontiguousarray(np.concatenate(zs), dtype=float))
     pieces = len(cuts) - 1 + len(peeks)
     ev_i, _, ev_slot = _events(starts, counted, cuts)  # the one lane's events, in order
     # a peek before the flush at its step (the sum of the steps before it), in order

@@ -42,7 +42,7 @@ from .. import _validation as check
 from .. import units
 from .._backend import resolve_backend
 from ..vehicles import GOLDEN_CAR, GoldenCar
-from .profile import Profile
+from .profile import Profile, _row_block
 
 __all__ = [
     "IRI_INIT_OPTIONS",
@@ -342,7 +342,8 @@ def _init_state(z, dx: float, init: str) -> np.ndarray:
         need = max(length, dx)
         raise ValueError(f"init={init!r} needs {need:g} m of profile after the start, "
                          f"the profile has {(n - 1) * dx:g} m")
-    s = np.array([(zt[k] - zt[0]) / length for zt in z])
+    s = ((z[:, k] - z[:, 0]) / length if isinstance(z, np.ndarray)  # rows of one block
+         else np.array([(zt[k] - zt[0]) / length for zt in z]))
     zeros = np.zeros_like(s)
     return np.column_stack([s, zeros, s, zeros])
 
@@ -467,8 +468,10 @@ class IRIResult:
         return iri_plot(self, **kwargs)
 
 
-def _check_tracks(profiles) -> tuple[list, float, float]:
-    """The tracks' elevations (a list of arrays: no copy), spacing and start."""
+def _check_tracks(profiles) -> tuple[list | np.ndarray, float, float]:
+    """The tracks' elevations (a list of arrays, or the rows of their block where they are
+    consecutive rows of one, :func:`~vbictl.profiles.profile._row_block`: no copy), spacing
+    and start."""
     first = profiles[0]
     for k, p in enumerate(profiles):
         if not isinstance(p, Profile):
@@ -478,6 +481,10 @@ def _check_tracks(profiles) -> tuple[list, float, float]:
             raise ValueError(f"tracks must share stations: profile {k} has {len(p)} samples, "
                              f"dx={p.dx:g} m, start={p.start:g} m; profile 0 {len(first)}, "
                              f"dx={first.dx:g} m, start={first.start:g} m")
+    found = _row_block(profiles)
+    if found is not None:
+        block, a = found
+        return block[a:a + len(profiles)], first.dx, first.start
     return [p.elevation for p in profiles], first.dx, first.start
 
 
@@ -504,7 +511,7 @@ def _simulate(profiles, *, start, init, moving_average, backend):
             raise ValueError(f"start must be in [{p0:g}, {last:g}] m (the profile's stations), "
                              f"got {start:g}")
         i0 = int(np.ceil((start - p0) / dx - 1e-9))  # the first sample at or after start
-    z = [zt[i0:] for zt in z]
+    z = z[:, i0:] if isinstance(z, np.ndarray) else [zt[i0:] for zt in z]
     base = max(1, round(MOVING_AVERAGE_BASE / dx)) if moving_average else 1
     steps = z[0].size - base
     if steps < 1:
