@@ -340,15 +340,18 @@ def test_the_road_depends_on_the_road_parameters_only():
 
 def test_generated_profile_is_the_seeded_iso8608_profile_scaled_to_the_iri():
     # the realisations of a chunk are synthesised together; each stays the public
-    # generator's profile for its seed sequence, sample for sample
-    s = Scenario(span=20.0, approach=8.0, iri=100.0, profile_dx=0.5, waviness=2.5, seed=3)
-    built = s._build_many([{"realisation": r} for r in (4, 9, 4)])
-    for r, (_, _, profile, _, _) in zip((4, 9, 4), built):
-        raw = vb.iso8608_profile(s._length(s), 0.5, gd0=1e-4, waviness=2.5,
-                                 seed=np.random.default_rng([3, r, 2500]))
-        expected = vb.scale_to_iri(raw, 100.0, unit="in/mi")
-        np.testing.assert_array_equal(profile.elevation, expected.elevation)
-    assert built[0][2] is built[2][2]
+    # generator's profile for its seed sequence, sample for sample -- seeds of one 32-bit
+    # word each drawn by the synthesis itself, a larger one by numpy's generators
+    for seed in (3, 2**40):
+        s = Scenario(span=20.0, approach=8.0, iri=100.0, profile_dx=0.5, waviness=2.5,
+                     seed=seed)
+        built = s._build_many([{"realisation": r} for r in (4, 9, 4)])
+        for r, (_, _, profile, _, _) in zip((4, 9, 4), built):
+            raw = vb.iso8608_profile(s._length(s), 0.5, gd0=1e-4, waviness=2.5,
+                                     seed=np.random.default_rng([seed, r, 2500]))
+            expected = vb.scale_to_iri(raw, 100.0, unit="in/mi")
+            np.testing.assert_array_equal(profile.elevation, expected.elevation)
+        assert built[0][2] is built[2][2]
 
 
 def test_resume_with_another_chunk_size_is_refused(tmp_path):

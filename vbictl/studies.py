@@ -305,13 +305,14 @@ class Scenario:
                               []).append((p, key))
         out = {}
         for (length, dx, waviness), members in groups.items():
-            words = [_seed_words(int(p.seed), int(p.realisation), round(1000 * waviness))
-                     for p, _ in members]
-            # one uint32 array of the seeds' words where each is one (the synthesis then
-            # draws the generators' numbers without making them: ~13 us a sample), else
-            # the generators
-            seeds = (np.array(words) if all(isinstance(w, np.ndarray) for w in words)
-                     else [np.random.default_rng(w) for w in words])
+            rows = [(int(p.seed), int(p.realisation), round(1000 * waviness))
+                    for p, _ in members]
+            # one uint32 array of the seeds' words where each value is one word (the
+            # synthesis then draws the generators' numbers without making them: ~13 us a
+            # sample), else the generators (_seed_words)
+            seeds = (np.array(rows, dtype=np.uint32)
+                     if all(0 <= v < 2**32 for row in rows for v in row)
+                     else [np.random.default_rng(_seed_words(*row)) for row in rows])
             names = [f"ISO 8608 w={p.waviness:g} #{p.realisation}" for p, _ in members]
             # the generators are this call's own: only the phases that carry power are drawn
             raws = _iso8608_profiles(length, dx, seeds, names, gd0=1e-4, waviness=waviness,
