@@ -683,6 +683,17 @@ def test_off_the_span_the_coupled_moduli_are_the_uncoupled_ones():
     want = np.max(np.abs(np.linalg.eigvals(A)), axis=-1)
     np.testing.assert_allclose(_uncoupled_radius(M, C, K, block[None, :nv, :nv]), want,
                                rtol=1e-12)
+    # members sharing vehicles (each distinct one solved once): each member's own radius
+    # (a soft one-mode bridge, so that the vehicles' frequencies decide it)
+    pair = [_engine.vehicle_block(vb.SprungMass.from_frequency(2e4, f, 0.2).linear_model())[0]
+            for f in (3.2, 6.0)]
+    vehicles = np.stack([pair[0], pair[1], pair[0], pair[1], pair[0]])[:, :2, :2]
+    soft = [np.ones((5, 1)), np.full((5, 1), 0.1), np.full((5, 1), 4.0)]  # M, C, K
+    many = _uncoupled_radius(*soft, vehicles)
+    for i in range(5):
+        alone = np.max(np.abs(np.linalg.eigvals(vehicles[i])))
+        assert many[i] == max(alone, 2.0)
+    np.testing.assert_allclose(many[:2], [2 * np.pi * 3.2, 2 * np.pi * 6.0], rtol=1e-12)
     bridge = vb.SimplySupportedBeam.from_frequency(30.0, 3.0, mass=5e4, damping_ratio=0.02,
                                                    n_modes=6)
     trucks = [vb.TwoAxleTruck(m, 8 * m, 5.0, 2.5, 4e5, 1e4, 4e5, 1e4) for m in (1e4, 2.5e4)]
