@@ -175,7 +175,7 @@ class Profile:
         if self._rows is None:
             return self
         return Profile._trusted(self.elevation.copy(), self.dx, self.start, self.name,
-                                self.metadata)
+                                dict(self.metadata))
 
     def __getstate__(self) -> dict:
         state = dict(self.__dict__)
