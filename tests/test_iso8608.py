@@ -180,6 +180,21 @@ def test_profiles_scaled_together_equal_each_scaled_alone():
     assert values.tolist() == [vb.iri(r, start=10.0, over=(10.0, 90.0)).value for r in roads]
     with pytest.raises(ValueError, match="target"):
         iso8608._scaled_to_iri_many(roads[:1], [0.0])
+    # rows of one block (a study's realisations): scaled as one block, into a new one or,
+    # for a caller that drops the raw rows, over them -- the same profiles either way
+    words = np.array([[2, k, 2000] for k in range(4)], dtype=np.uint32)
+    rows = iso8608._iso8608_profiles(120.0, 0.05, words, [None] * 4, gd0=1e-4)
+    raw = [p.elevation.copy() for p in rows]
+    alone = [vb.scale_to_iri(p._detached(), t) for p, t in zip(rows, [1.0, 2.0, 3.0, 4.0])]
+    kept = iso8608._scaled_to_iri_many(rows, [1.0, 2.0, 3.0, 4.0])
+    assert all(np.array_equal(p.elevation, z) for p, z in zip(rows, raw))  # left as they were
+    over = iso8608._scaled_to_iri_many(rows, [1.0, 2.0, 3.0, 4.0], overwrite=True)
+    assert np.shares_memory(over[0].elevation, rows[0].elevation)  # written over the rows
+    for a, b, c in zip(alone, kept, over):
+        np.testing.assert_array_equal(b.elevation, a.elevation)
+        np.testing.assert_array_equal(c.elevation, a.elevation)
+        assert b.metadata == c.metadata == a.metadata
+        assert b._rows is not None and c._rows is not None  # rows of one block again
 
 
 def test_a_generator_passed_in_advances_by_one_phase_per_harmonic():

@@ -633,6 +633,17 @@ def test_member_tables_of_shared_grids_equal_each_members_own(backend):
         own_r, own_g = profile_tables(road, xs, axles)
         np.testing.assert_array_equal(r[:, :, i], own_r)
         np.testing.assert_array_equal(g[:, :, i], own_g)
+    # rows of one synthesis' block (a Monte Carlo chunk's roads), read from the block
+    from vbictl.profiles import iso8608
+
+    rows = iso8608._iso8608_profiles(30.0, 0.1, np.array([[1, k, 2000] for k in range(4)],
+                                                         dtype=np.uint32), [None] * 4, gd0=1e-4)
+    assert rows[0]._rows is not None
+    r, g = member_tables(rows, xs, axles, backend=backend)
+    for i, road in enumerate(rows):
+        own_r, own_g = profile_tables(road._detached(), xs, axles)
+        np.testing.assert_array_equal(r[:, :, i], own_r)
+        np.testing.assert_array_equal(g[:, :, i], own_g)
 
 
 def test_spectral_radius_bound_is_a_bound_and_close_for_crossings():

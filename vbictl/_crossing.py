@@ -30,7 +30,7 @@ from . import _validation as check
 from ._lti import indexed
 from .bridges import Bridge, LumpedBridge, SimplySupportedBeam
 from .profiles import Profile
-from .profiles.profile import _row_block
+from .profiles.profile import _row_block, _stacked
 from .vehicles import Vehicle
 
 __all__ = ["START_CONVENTIONS", "StartContact", "as_profile", "axle_layout", "breakpoints",
@@ -220,11 +220,14 @@ def member_tables(profiles, xs, axles, backend="numpy"):
         first = profiles[idx[0]]
         k, frac, k0, k1 = _stage_intervals(first, xs, axles)
         k, frac = k.reshape(-1), frac.reshape(-1)
+        # the group's samples (one copy of their block's columns where they are rows of
+        # one: a Monte Carlo chunk's start points were a stack of 512 slices)
+        members = [profiles[i] for i in idx]
         if fill is not None:
-            fill(np.stack([profiles[i].elevation[k0:k1] for i in idx]), k, frac, ratio,
+            fill(np.ascontiguousarray(_stacked(members, k0, k1)), k, frac, ratio,
                  float(first.dx), np.asarray(idx, dtype=np.int64), r_rows, g_rows)
             continue
-        e = np.stack([profiles[i].elevation[k0:k1] for i in idx], axis=1)  # (samples, members)
+        e = np.ascontiguousarray(_stacked(members, k0, k1, axis=1))  # (samples, members)
         rise = np.diff(e, axis=0)  # e[k + 1] - e[k], as Profile.elevation_at forms it
         where = idx if len(idx) < len(profiles) else slice(None)
         for p0 in range(0, k.size, block):

@@ -332,8 +332,10 @@ class Scenario:
                 spans = [stretch[float(p.approach), float(p.span)] for p, _, _ in items]
                 ends = [hi for _, hi in spans]
                 to = sorted(set(ends))
+                # the raw realisations are this call's own: scaled over their samples
                 scaled, partial = _scaled_to_iri_many([raw for _, _, raw in items],
-                                                      [p.iri for p, _, _ in items], unit, to=to)
+                                                      [p.iri for p, _, _ in items], unit, to=to,
+                                                      overwrite=True)
                 out.update(zip([key for _, key, _ in items], scaled))
                 if crossed is not None:
                     m_km = _unit_factor("m/km") / _unit_factor(unit)

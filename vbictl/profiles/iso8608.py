@@ -798,13 +798,17 @@ def _scaled_to(profile: Profile, target: float, current: float, unit: str) -> Pr
     return _scaled(profile, factor, iri_scale=factor, iri_target=(target, unit))
 
 
-def _scaled_to_iri_many(profiles, targets, unit: str = "m/km", to=None):
+def _scaled_to_iri_many(profiles, targets, unit: str = "m/km", to=None, *,
+                        overwrite: bool = False):
     """:func:`scale_to_iri` (default options) of profiles on one set of stations, their
     IRIs computed in one call (:func:`vbictl.profiles.roughness._iri_values`).
 
     ``to``: stations; then also the scaled profiles' IRIs (in ``unit``) from their start
     to each, ``(profiles, len(to))``, from the same run (the filter is linear: the scale
-    factor times the raw profile's)."""
+    factor times the raw profile's). ``overwrite``: the profiles are the caller's own,
+    dropped after this call (a study's raw realisations), so where they are rows of one
+    block the scaled rows are written over them (a new 12 MB block a Monte Carlo chunk,
+    its pages first written, was ~5 us a sample)."""
     from .roughness import _iri_values
 
     for t in dict.fromkeys(targets):  # each distinct value's check once: a study repeats them
@@ -826,7 +830,11 @@ def _scaled_to_iri_many(profiles, targets, unit: str = "m/km", to=None):
     else:
         # rows of one synthesis scaled as one block (a profile each was ~5 us a sample)
         block, a = found
-        rows = block[a:a + len(profiles)] * factors[:, None]
+        rows = block[a:a + len(profiles)]
+        if overwrite:
+            rows *= factors[:, None]
+        else:
+            rows = rows * factors[:, None]
         scaled = [Profile._trusted(z, p.dx, p.start, p.name, {
             **p.metadata, "iri_scale": float(f), "iri_target": (float(t), unit)}, rows=(rows, i))
             for i, (z, p, f, t) in enumerate(zip(rows, profiles, factors, values))]

@@ -88,15 +88,17 @@ def _row_block(profiles) -> tuple[np.ndarray, int] | None:
     return block, a
 
 
-def _stacked(profiles, i0: int = 0, i1: int | None = None) -> np.ndarray:
-    """Samples ``i0:i1`` of each profile, a row each: a view of their block where they are
-    consecutive rows of one (a Monte Carlo chunk's realisations: the copy of 12 MB a chunk
-    was ~4 us a sample, twice), else a new array."""
+def _stacked(profiles, i0: int = 0, i1: int | None = None, axis: int = 0) -> np.ndarray:
+    """Samples ``i0:i1`` of each profile, a row each (``axis=1``: a column each): a view of
+    their block where they are consecutive rows of one (a Monte Carlo chunk's
+    realisations: the copy of 12 MB a chunk was ~4 us a sample, twice), else a new
+    array."""
     found = _row_block(profiles)
     if found is not None:
         block, a = found
-        return block[a:a + len(profiles), i0:i1]
-    return np.stack([p.elevation[i0:i1] for p in profiles])
+        view = block[a:a + len(profiles), i0:i1]
+        return view.T if axis == 1 else view
+    return np.stack([p.elevation[i0:i1] for p in profiles], axis=axis)
 
 
 class Profile:
