@@ -8,6 +8,7 @@ import control as ct
 import numpy as np
 import pytest
 
+import vbictl as vb
 from vbictl import GoldenCar, Profile, continuous_iri, hri, iri, mri, read_erd, read_profile_csv
 from vbictl.profiles.roughness import IRI_INIT_OPTIONS, iri_state_transition
 from vbictl.units import ft, iri_to_in_per_mi, mile
@@ -232,6 +233,30 @@ def test_rows_of_one_block_are_filtered_as_their_own_copies(backend, start):
                                        backend=backend)
     np.testing.assert_array_equal(run.sums([0, steps.n]), ref.sums([0, steps.n]))
     np.testing.assert_array_equal(run.x0, ref.x0)  # the initial slopes, vectorised
+    # a profile whose elevation is assigned since is read from its samples, not its row
+    rows[3].elevation = 2 * rows[3].elevation
+    doubled = Profile(rows[3].elevation, rows[3].dx)
+    assert roughness._iri_values(rows, start=start)[3] == roughness._iri_values(
+        [doubled], start=start)[0]
+    assert iri(rows[3], start=start, backend=backend).value == iri(
+        doubled, start=start, backend=backend).value
+
+
+@needs_numba
+def test_a_generated_profiles_row_reaches_the_kernels_as_any_profiles_samples():
+    # a generated profile's samples are a row of its synthesis' writeable block: the
+    # one-track kernels get them read-only, as every profile's, so that they are compiled
+    # (and cached) for one type of array, not two (a writeable row compiled another, ~2 s)
+    from vbictl.profiles import _iri_numba
+
+    p = vb.iso8608_profile(4000.0, 0.05, road_class="C", seed=1)  # a long track: 8 lanes
+    assert p._rows is not None and p._rows[0].flags.writeable
+    iri(p, backend="numba")
+    continuous_iri(p, 100.0, backend="numba")
+    # (lanes, write, exact): the one-track kernels, not sums_many's side-by-side ones
+    types = {str(sig[0]) for (lanes, _, exact), kernel in _iri_numba._KERNELS.items()
+             if lanes > 1 and not exact for sig in kernel.signatures}
+    assert types == {"readonly array(float64, 1d, C)"}
 
 
 @needs_numba

@@ -243,9 +243,7 @@ def test_generated_profiles_are_cached_within_bounds():
     assert len(s._cache) == studies.PROFILE_CACHE
     again = s.build(realisation=0)[2]  # evicted, generated again: the same road
     np.testing.assert_array_equal(again.elevation, first.elevation)
-    cached = s.build(realisation=0)[2]  # and now cached: the same object every time
-    assert s.build(realisation=0)[2] is cached
-    np.testing.assert_array_equal(cached.elevation, first.elevation)
+    assert s.build(realisation=0)[2] is again  # and now cached (a row that is its block)
 
 
 def test_the_cache_holds_rows_not_the_blocks_they_were_made_in():

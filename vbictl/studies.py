@@ -542,7 +542,9 @@ def _crossed_roads(profiles, lo, hi):
     i0, i1 = profiles[0]._index_range(lo, hi)
     if i1 + 1 - i0 < 32:
         return None
-    return _stacked(profiles, i0, i1 + 1)
+    roads = _stacked(profiles, i0, i1 + 1).view()
+    roads.flags.writeable = False  # a view of the roads' block, where they are its rows
+    return roads
 
 
 def _crossed_psds(profiles, lo, hi):

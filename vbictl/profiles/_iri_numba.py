@@ -188,6 +188,17 @@ def _lane_states(z, base, dx, starts, x0, to_w):
     return np.ascontiguousarray(x @ to_w.T)
 
 
+def _read_only(z) -> np.ndarray:
+    """One track as the one-track kernels take it: a C array of floats, read-only, as a
+    profile's samples are -- a writeable one (a row of a synthesis' block) would compile
+    another specialization of them (~1.8 s, once)."""
+    z = np.ascontiguousarray(z, dtype=float)
+    if z.flags.writeable:
+        z = z.view()
+        z.flags.writeable = False
+    return z
+
+
 def sums(z, x0, base, dx, cuts) -> np.ndarray:
     """Sums of ``|y|`` over the pieces ``[cuts[p], cuts[p + 1])`` of one track.
 
@@ -195,7 +206,7 @@ def sums(z, x0, base, dx, cuts) -> np.ndarray:
     ``base`` the moving average's samples, ``dx`` the spacing (m), ``cuts``
     increasing step indices.
     """
-    z = np.ascontiguousarray(z, dtype=float)
+    z = _read_only(z)
     coef, to_w, warm = _prepared(dx, base)
     lanes, T, starts, counted = layout(z.size - base, warm)
     w0 = _lane_states(z, base, dx, starts, x0, to_w)
@@ -273,7 +284,7 @@ def sums_many(zs, x0s, base, dx, cuts, peeks=()) -> np.ndarray:
 
 def slopes(z, x0, base, dx) -> np.ndarray:
     """Every step's ``|y|`` for one track (``z.size - base`` values)."""
-    z = np.ascontiguousarray(z, dtype=float)
+    z = _read_only(z)
     coef, to_w, warm = _prepared(dx, base)
     steps = z.size - base
     lanes, T, starts, _ = layout(steps, warm)

@@ -80,10 +80,12 @@ def _row_block(profiles) -> tuple[np.ndarray, int] | None:
     rows = profiles[0]._rows if profiles else None
     if rows is None:
         return None
-    block, a = rows
+    block, a, _ = rows
     for i, p in enumerate(profiles):
         r = p._rows
-        if r is None or r[0] is not block or r[1] != a + i:
+        # the row must still be the profile's samples (an elevation assigned since, or a
+        # copy of the object with other samples, no longer reads from the block)
+        if r is None or r[0] is not block or r[1] != a + i or p.elevation is not r[2]:
             return None
     return block, a
 
@@ -147,12 +149,15 @@ class Profile:
             raise TypeError(f"metadata must be a dict, got {type(metadata).__name__}")
         self.metadata = dict(metadata or {})
 
-    #: ``(block, i)`` where the samples are row ``i`` of the 2-D array ``block`` (the
-    #: realisations of one batched synthesis), else None: consumers of many profiles then
-    #: read their samples as one view of the block (:func:`_stacked`) rather than copy them
-    #: row by row. Nothing writes to a block; it stays writeable, as the arrays the
-    #: compiled kernels were compiled for (numba types a read-only array as another), while
-    #: each profile's row is read-only. Not pickled (a row would carry its whole block).
+    #: ``(block, i, row)`` where the samples are ``row``, row ``i`` of the 2-D array
+    #: ``block`` (the realisations of one batched synthesis), else None: consumers of many
+    #: profiles then read their samples as one view of the block (:func:`_stacked`) rather
+    #: than copy them row by row, while ``elevation`` is still ``row``. Only the code that
+    #: made a block writes to it, before it gives the rows away (or, with
+    #: ``_scaled_to_iri_many(overwrite=True)``, over raw rows it drops); it stays writeable,
+    #: as the arrays the compiled kernels were compiled for (numba types a read-only array
+    #: as another), while each profile's row is read-only. Not pickled (a row would carry
+    #: its whole block).
     _rows: tuple | None = None
 
     @classmethod
@@ -168,13 +173,14 @@ class Profile:
         profile.elevation, profile.dx, profile.start = elevation, dx, start
         profile.name, profile.metadata = name, metadata
         if rows is not None:
-            profile._rows = rows
+            profile._rows = (*rows, elevation)
         return profile
 
     def _detached(self) -> Profile:
         """This profile, or a copy with samples of its own where they are a row of a block
-        (a cache of a few profiles then holds a few rows, not the chunks' blocks)."""
-        if self._rows is None:
+        of several (a cache of a few profiles then holds a few rows, not the chunks'
+        blocks; a row that is its whole block holds nothing more)."""
+        if self._rows is None or len(self._rows[0]) == 1:
             return self
         return Profile._trusted(self.elevation.copy(), self.dx, self.start, self.name,
                                 dict(self.metadata))
