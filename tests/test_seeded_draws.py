@@ -29,15 +29,10 @@ def numpys(words: np.ndarray, n: int) -> np.ndarray:
     return np.random.default_rng(words).random(n)
 
 
-def compiled(rows: list[np.ndarray], n: int, extra_rows: int = 0) -> np.ndarray:
-    """:func:`uniform_draws` of seeds of any word counts, in one call (unused words are junk)."""
-    width = max(len(r) for r in rows)
-    words = np.full((len(rows), width), 0xDEADBEEF, np.uint32)
-    for g, r in enumerate(rows):
-        words[g, :len(r)] = r
-    n_words = np.array([len(r) for r in rows], np.int64)
+def compiled(rows: list[np.ndarray], n: int, extra_rows: int = 3) -> np.ndarray:
+    """:func:`uniform_draws` of seeds of one word count, in one call."""
     out = np.full((len(rows) + extra_rows, n), -1.0)
-    kernels.uniform_draws(words, n_words, out)
+    kernels.uniform_draws(np.array(rows, np.uint32), out)
     np.testing.assert_array_equal(out[len(rows):], -1.0)  # rows past G are left as they were
     return out[:len(rows)]
 
@@ -70,16 +65,6 @@ def test_word_counts_below_at_and_above_the_pool_size(n_words, n):
     assert_same_bits(rows, n)
 
 
-def test_rows_of_different_word_counts_in_one_call():
-    rng = np.random.default_rng(7)
-    counts = [1, 7, 2, 5, 3, 4, 1, 6, 4, 3]
-    rows = [rng.integers(0, 2**32, c, dtype=np.uint64).astype(np.uint32) for c in counts]
-    rows += [np.array([0], np.uint32), np.array([TOP] * 7, np.uint32)]
-    got = compiled(rows, 37, extra_rows=3)
-    for g, r in enumerate(rows):
-        np.testing.assert_array_equal(got[g].view(np.uint64), numpys(r, 37).view(np.uint64))
-
-
 def test_the_kernel_is_ready_for_its_dummy_arguments():
     from vbictl import _jit
     from vbictl.profiles import _iso8608_numba
@@ -87,6 +72,6 @@ def test_the_kernel_is_ready_for_its_dummy_arguments():
     args = kernels.dummy_args()
     _iso8608_numba.compile_spec()  # what vbictl warmup and the background compiler run
     assert _jit.ready(kernels.uniform_draws, _jit.signature(kernels.uniform_draws, args))
-    words, n_words, out = args
-    kernels.uniform_draws(words, n_words, out)
-    np.testing.assert_array_equal(out[0], numpys(words[0, :1], 1))
+    words, out = args
+    kernels.uniform_draws(words, out)
+    np.testing.assert_array_equal(out[0], numpys(words[0], 1))

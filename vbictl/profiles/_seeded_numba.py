@@ -7,7 +7,8 @@ bit for bit, ``np.random.default_rng(words).random(n)`` for each row of entropy 
 :class:`~numpy.random.SeedSequence` and a :class:`~numpy.random.PCG64` per seed, ~7.7 us (2.1
 + 4.7 us of Python-level set-up), and its ``random(out=row)`` of 2,070 doubles another ~6-7 us;
 this loop repeats the same integer arithmetic without the objects, ~0.03 us a seed for the set-up
-and ~1.1 ns a draw (see :data:`MEASURED`).
+and ~1.1 ns a draw. Measured on 2 cores (x86-64), 1,000 seeds of 3 words and 2,070 draws each,
+best of 7: 12.3 us a seed for numpy, 2.3 us here.
 
 The algorithms, written from numpy's sources (``numpy/random/bit_generator.pyx``:
 ``SeedSequence``'s ``hashmix``, ``mix``, ``mix_entropy`` and ``generate_state``;
@@ -39,11 +40,6 @@ import numpy as np
 from llvmlite import ir
 from numba import njit, types
 from numba.extending import intrinsic
-
-#: Measured on 2 cores (x86-64, beside another benchmark), a seed's set-up plus 2,070 draws:
-#: numpy's ``default_rng(words)`` and ``random(out=row)`` against :func:`uniform_draws` for
-#: 1,000 seeds of 3 words (us a seed, best of 7).
-MEASURED = {"numpy": 12.3, "uniform_draws": 2.3}
 
 #: Interleaved streams of one seed's draws (1: 1.7, 2: 1.16, 4: 1.09, 6: 1.10, 8: 1.13 ns a
 #: draw); the loop of :func:`uniform_draws` is written out for 4.
@@ -131,15 +127,13 @@ def _double(s_hi, s_lo):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
-def uniform_draws(words, n_words, out):  # pragma: no cover - compiled
-    """``out[g] = np.random.default_rng(words[g, :n_words[g]]).random(out.shape[1])``.
+def uniform_draws(words, out):  # pragma: no cover - compiled
+    """``out[g] = np.random.default_rng(words[g]).random(out.shape[1])``.
 
     Parameters
     ----------
     words : ndarray of uint32, shape (G, W)
-        Row ``g`` holds seed ``g``'s entropy words in its first ``n_words[g]`` entries.
-    n_words : ndarray of int64, shape (G,)
-        Each seed's number of words, ``1 <= n_words[g] <= W``.
+        Row ``g``: seed ``g``'s ``W >= 1`` entropy words.
     out : ndarray of float64, shape (>= G, n_draw)
         Receives each seed's first ``n_draw`` uniform draws in [0, 1); rows from ``G`` on are
         left as they are.
@@ -147,9 +141,9 @@ def uniform_draws(words, n_words, out):  # pragma: no cover - compiled
     n = out.shape[1]
     pool = np.empty(4, np.uint64)
     v4 = np.empty(4, np.uint64)
+    nw = words.shape[1]
     for g in range(words.shape[0]):
         # SeedSequence(words).pool: mix_entropy
-        nw = n_words[g]
         h = _INIT_A
         for i in range(4):
             v = np.uint64(words[g, i]) if i < nw else _ZERO
@@ -212,6 +206,6 @@ def uniform_draws(words, n_words, out):  # pragma: no cover - compiled
 
 
 def dummy_args():
-    """Arguments of :func:`uniform_draws`'s one signature: C arrays of ``uint32`` words,
-    ``int64`` word counts and ``float64`` draws."""
-    return np.zeros((1, 1), np.uint32), np.ones(1, np.int64), np.zeros((1, 1))
+    """Arguments of :func:`uniform_draws`'s one signature: C arrays of ``uint32`` words and
+    ``float64`` draws."""
+    return np.zeros((1, 1), np.uint32), np.zeros((1, 1))

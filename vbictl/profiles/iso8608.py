@@ -354,7 +354,6 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
             raise TypeError(f"seed words must be a 2-D uint32 array, got {words.dtype} "
                             f"{words.shape}")
         draw_all = False
-        counts = np.full(len(words), words.shape[1], dtype=np.int64)
     # the Nyquist harmonic's sign needs the last phase when it carries power
     draw = size if draw_all or amplitude[-1] != 0 else (int(used[-1]) + 1 if used.size else 0)
     inner = used[used < size - 1]
@@ -386,7 +385,7 @@ def _realisations(n_samples, dx, gd, waviness, band, n0, rngs, *,
         g = len(group)
         # rng.uniform(0, 2 pi) is 0 + 2 pi u of the same doubles u: the phases in turns
         if words is not None and compiled is not None:
-            compiled.uniform_draws(group, counts[b0:b0 + g], turns)
+            compiled.uniform_draws(group, turns)
         else:
             for row, rng in zip(turns, group):
                 (np.random.default_rng(rng) if words is not None else rng).random(out=row)
@@ -468,7 +467,7 @@ def _same_bits(compiled) -> bool:
     # the seeded draws: numpy's generators' own numbers (SeedSequence, PCG64, random())
     words = np.array([[0, 0, 0], [2**32 - 1, 1, 2000], [12345, 2**31, 7]], dtype=np.uint32)
     draws = np.empty((3, 41))
-    compiled.uniform_draws(words, np.full(3, 3, dtype=np.int64), draws)
+    compiled.uniform_draws(words, draws)
     numpy_draws = np.array([np.random.default_rng(w).random(41) for w in words])
     return (fast.tobytes() == slow.tobytes() and product.tobytes() == numpy_product.tobytes()
             and draws.tobytes() == numpy_draws.tobytes())
@@ -741,11 +740,14 @@ def fit_iso8608(profile: Profile, *, band: tuple[float, float] | None = None,
                       n0=n0, **result)
 
 
-def _scaled(profile: Profile, factor: float, **meta) -> Profile:
+def _scaled(profile: Profile, factor: float, samples=None, **meta) -> Profile:
+    """The profile times ``factor``; ``samples``: ``(row, (block, i))``, that product
+    already formed as row ``i`` of a block (:func:`_scaled_to_iri_many`)."""
     if not np.isfinite(factor):  # a finite profile times a finite factor stays finite
         raise ValueError(f"cannot scale profile {profile.name or ''} by {factor!r}")
-    return Profile._trusted(profile.elevation * factor, profile.dx, profile.start,
-                            profile.name, {**profile.metadata, **meta})
+    elevation, rows = (profile.elevation * factor, None) if samples is None else samples
+    return Profile._trusted(elevation, profile.dx, profile.start, profile.name,
+                            {**profile.metadata, **meta}, rows=rows)
 
 
 def scale_to_iri(profile: Profile, target: float, *, over: tuple[float, float | None] | None = None,
@@ -789,13 +791,15 @@ def scale_to_iri(profile: Profile, target: float, *, over: tuple[float, float | 
                       unit)
 
 
-def _scaled_to(profile: Profile, target: float, current: float, unit: str) -> Profile:
-    """:func:`scale_to_iri` from the profile's IRI ``current`` (in ``unit``)."""
+def _scaled_to(profile: Profile, target: float, current: float, unit: str,
+               samples=None) -> Profile:
+    """:func:`scale_to_iri` from the profile's IRI ``current`` (in ``unit``); ``samples``
+    as for :func:`_scaled`."""
     if not current > 0:
         raise ValueError(f"profile {profile.name or ''} has IRI {current!r}; cannot scale it "
                          f"to a target IRI")
     factor = target / current
-    return _scaled(profile, factor, iri_scale=factor, iri_target=(target, unit))
+    return _scaled(profile, factor, samples, iri_scale=factor, iri_target=(target, unit))
 
 
 def _scaled_to_iri_many(profiles, targets, unit: str = "m/km", to=None, *,
@@ -819,15 +823,11 @@ def _scaled_to_iri_many(profiles, targets, unit: str = "m/km", to=None, *,
     currents = _iri_values(profiles, unit=unit, to=to)
     if to is not None:
         currents, partial = currents
+    samples = [None] * len(profiles)
     found = _row_block(profiles)
-    with np.errstate(divide="ignore", over="ignore"):
-        factors = values / currents
-    if found is None or not np.all((currents > 0) & np.isfinite(factors)):
-        # one by one: _scaled_to names a flat road, _scaled an infinite factor
-        scaled = [_scaled_to(p, float(t), float(c), unit)
-                  for p, t, c in zip(profiles, values, currents, strict=True)]
-        factors = np.array([q.metadata["iri_scale"] for q in scaled])
-    else:
+    with np.errstate(divide="ignore", over="ignore"):  # a flat road: refused below
+        factors = values / currents  # _scaled_to's factors, element by element
+    if found is not None and np.all((currents > 0) & np.isfinite(factors)):
         # rows of one synthesis scaled as one block (a profile each was ~5 us a sample)
         block, a = found
         rows = block[a:a + len(profiles)]
@@ -835,9 +835,10 @@ def _scaled_to_iri_many(profiles, targets, unit: str = "m/km", to=None, *,
             rows *= factors[:, None]
         else:
             rows = rows * factors[:, None]
-        scaled = [Profile._trusted(z, p.dx, p.start, p.name, {
-            **p.metadata, "iri_scale": float(f), "iri_target": (float(t), unit)}, rows=(rows, i))
-            for i, (z, p, f, t) in enumerate(zip(rows, profiles, factors, values))]
+        samples = [(z, (rows, i)) for i, z in enumerate(rows)]
+    # _scaled_to names a flat road, _scaled an infinite factor
+    scaled = [_scaled_to(p, float(t), float(c), unit, s)
+              for p, t, c, s in zip(profiles, values, currents, samples, strict=True)]
     if to is None:
         return scaled
     return scaled, partial * factors[:, None]
