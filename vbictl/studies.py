@@ -311,7 +311,7 @@ class Scenario:
             # synthesis then draws the generators' numbers without making them: ~13 us a
             # sample), else the generators (_seed_words)
             seeds = (np.array(rows, dtype=np.uint32)
-                     if all(0 <= v < 2**32 for row in rows for v in row)
+                     if all(_is_word(v) for row in rows for v in row)
                      else [np.random.default_rng(_seed_words(*row)) for row in rows])
             names = [f"ISO 8608 w={p.waviness:g} #{p.realisation}" for p, _ in members]
             # the generators are this call's own: only the phases that carry power are drawn
@@ -350,9 +350,14 @@ def _seed_words(*values: int):
     """The entropy of ``default_rng(list(values))`` as numpy's uint32 words, where each
     value is one word (the same generator; the list's conversion was a third of making
     it, 4 of 15 us a Monte Carlo sample), else the list itself."""
-    if all(0 <= v < 2**32 for v in values):
+    if all(_is_word(v) for v in values):
         return np.array(values, dtype=np.uint32)
     return list(values)
+
+
+def _is_word(value: int) -> bool:
+    """Whether numpy takes ``value`` as one uint32 word of a seed's entropy, itself."""
+    return 0 <= value < 2**32
 
 
 def _whole(name, value) -> int:
