@@ -35,6 +35,11 @@ from .._numba_codegen import compile_generated, slp_vectorized
 LANES = 8
 #: Decay of a stretch's start-up error before its steps are counted.
 WARM_DECAY = 1e-18
+#: Steps whose inputs the kernel forms ahead of its recursion, per lane (see
+#: :func:`_gen_source`): 8 lanes' fit the first-level cache (16 KB). Measured on a
+#: Monte Carlo chunk's 512 roads (2026-12-25, alternated): 128, 256, 512 and 1,024 steps
+#: within the host's noise of each other, all 1.2-1.4x faster than without the buffer.
+CHUNK = 256
 
 _KERNELS = {}
 
@@ -43,19 +48,28 @@ def _gen_source(lanes: int, write: bool) -> str:
     """Source of the kernel for ``lanes`` stretches.
 
     ``write=False``: ``kernel(z, base, coef, w0, starts, T, ev_i, ev_lane, ev_slot,
-    sums)`` -- at the iteration ``ev_i[e]`` (before it runs) the running sum of
+    sums, buf)`` -- at the iteration ``ev_i[e]`` (before it runs) the running sum of
     lane ``ev_lane[e]`` is added to ``sums[ev_slot[e]]`` (dropped when the slot
     is -1) and restarted; a slot ``-2 - k`` adds it to ``sums[k]`` and lets it run
     on (a peek: the sum so far, from the same run). ``write=True``: ``kernel(z, base,
-    coef, w0, starts, T, out)`` stores every step's ``|y|`` instead: a step written by
+    coef, w0, starts, T, out, buf)`` stores every step's ``|y|`` instead: a step written by
     two lanes keeps the value of the lane that started first (it writes it at
     a later iteration), which is past its warm-up there.
     Lane ``j`` runs the steps ``starts[j] + i`` for ``i < T`` with the input
     ``z[k + base] - z[k]`` (``coef`` carries the ``1/(base dx)``).
+
+    The inputs of :data:`CHUNK` steps go first, lane after lane, into ``buf`` (``lanes *
+    CHUNK`` floats, :func:`_buffer`), then the lanes' recursions run over them. Read in
+    the recursion itself, the lanes' elevations came as SIMD gathers from ``2 lanes``
+    places of memory, which the prefetchers did not follow once the tracks had left the
+    caches: the kernel went 2x slower on a 100-mile track than on a 10-mile one, and on a
+    Monte Carlo chunk's roads than on a hot one. Each lane's inputs are now one
+    sequential pass (the same differences, so the same bits), and the recursion's
+    gathers read the buffer in the first-level cache.
     """
     J = range(lanes)
-    args = "z, base, coef, w0, starts, T, out" if write else \
-        "z, base, coef, w0, starts, T, ev_i, ev_lane, ev_slot, sums"
+    args = "z, base, coef, w0, starts, T, out, buf" if write else \
+        "z, base, coef, w0, starts, T, ev_i, ev_lane, ev_slot, sums, buf"
     lines = [f"def kernel({args}):",
              "    lr1, li1, gr1, gi1 = coef[0], coef[1], coef[2], coef[3]",
              "    lr2, li2, gr2, gi2 = coef[4], coef[5], coef[6], coef[7]"]
@@ -69,24 +83,31 @@ def _gen_source(lanes: int, write: bool) -> str:
         lines += ["    n_ev = ev_i.shape[0]", "    i0 = 0",
                   "    for e in range(n_ev + 1):",
                   "        i1 = ev_i[e] if e < n_ev else T"]
-    # views that start at this run's first step, so the loop index counts
+    lines += [f"        for c0 in range(i0, i1, {CHUNK}):",
+              f"            c = min({CHUNK}, i1 - c0)"]
+    # views that start at this chunk's first step, so the loop index counts
     # up from 0 and the compiler drops numba's negative-index wraparound
     for j in J:
-        lines += [f"        za_{j} = z[starts[{j}] + i0:]",
-                  f"        zb_{j} = z[starts[{j}] + i0 + base:]"]
-        if write:
-            lines += [f"        o_{j} = out[starts[{j}] + i0:]"]
-    lines += ["        for i in range(i1 - i0):"]
+        lines += [f"            za = z[starts[{j}] + c0:]",
+                  f"            zb = z[starts[{j}] + c0 + base:]",
+                  f"            uj = buf[{j * CHUNK}:]",
+                  "            for i in range(c):",
+                  "                uj[i] = zb[i] - za[i]"]
     for j in J:
-        lines += [f"            u = zb_{j}[i] - za_{j}[i]",
-                  f"            t1 = lr1 * a1_{j} - li1 * b1_{j} + gr1 * u",
-                  f"            b1_{j} = li1 * a1_{j} + lr1 * b1_{j} + gi1 * u",
-                  f"            t2 = lr2 * a2_{j} - li2 * b2_{j} + gr2 * u",
-                  f"            b2_{j} = li2 * a2_{j} + lr2 * b2_{j} + gi2 * u",
-                  f"            a1_{j} = t1",
-                  f"            a2_{j} = t2"]
-        lines += [f"            o_{j}[i] = abs(t1 + t2)" if write else
-                  f"            s_{j} += abs(t1 + t2)"]
+        lines += [f"            u_{j} = buf[{j * CHUNK}:]"]
+        if write:
+            lines += [f"            o_{j} = out[starts[{j}] + c0:]"]
+    lines += ["            for i in range(c):"]
+    for j in J:
+        lines += [f"                u = u_{j}[i]",
+                  f"                t1 = lr1 * a1_{j} - li1 * b1_{j} + gr1 * u",
+                  f"                b1_{j} = li1 * a1_{j} + lr1 * b1_{j} + gi1 * u",
+                  f"                t2 = lr2 * a2_{j} - li2 * b2_{j} + gr2 * u",
+                  f"                b2_{j} = li2 * a2_{j} + lr2 * b2_{j} + gi2 * u",
+                  f"                a1_{j} = t1",
+                  f"                a2_{j} = t2"]
+        lines += [f"                o_{j}[i] = abs(t1 + t2)" if write else
+                  f"                s_{j} += abs(t1 + t2)"]
     lines += ["        i0 = i1"]
     if not write:
         lines += ["        if e < n_ev:", "            lane = ev_lane[e]",
@@ -99,6 +120,11 @@ def _gen_source(lanes: int, write: bool) -> str:
                   "            elif slot <= -2:", "                sums[-2 - slot] += v"]
     lines += ["    return i0"]
     return "\n".join(lines) + "\n"
+
+
+def _buffer(lanes: int) -> np.ndarray:
+    """The kernel's scratch for one call: :data:`CHUNK` inputs of each lane."""
+    return np.empty(lanes * CHUNK)
 
 
 def _kernel(lanes: int, write: bool, exact: bool = False):
@@ -214,7 +240,7 @@ def sums(z, x0, base, dx, cuts) -> np.ndarray:
     out = np.zeros(len(cuts) - 1)
     with slp_vectorized():
         _kernel(lanes, False)(z, base, coef, w0, np.array(starts, np.int64), T, ev_i, ev_lane,
-                              ev_slot, out)
+                              ev_slot, out, _buffer(lanes))
     return out
 
 
@@ -269,6 +295,7 @@ def sums_many(zs, x0s, base, dx, cuts, peeks=()) -> np.ndarray:
                 np.tile(ev_slot, lanes)[order])
 
     full = side_by_side(LANES)
+    buf = _buffer(LANES)
     with slp_vectorized():
         for t0 in range(0, len(zs), LANES):
             real = min(LANES, len(zs) - t0)
@@ -278,7 +305,7 @@ def sums_many(zs, x0s, base, dx, cuts, peeks=()) -> np.ndarray:
             t = t0 + lane  # each event's track, whose pieces' slots start at t * pieces
             slots = np.where(slot >= 0, t * pieces + slot,
                              np.where(slot == -1, -1, -2 - (t * pieces - 2 - slot)))
-            kernel(z, base, coef, w0[tracks], tracks * n, T, steps, lane, slots, out)
+            kernel(z, base, coef, w0[tracks], tracks * n, T, steps, lane, slots, out, buf)
     return out.reshape(len(zs), pieces)
 
 
@@ -291,5 +318,6 @@ def slopes(z, x0, base, dx) -> np.ndarray:
     w0 = _lane_states(z, base, dx, starts, x0, to_w)
     out = np.empty(steps)
     with slp_vectorized():
-        _kernel(lanes, True)(z, base, coef, w0, np.array(starts, np.int64), T, out)
+        _kernel(lanes, True)(z, base, coef, w0, np.array(starts, np.int64), T, out,
+                             _buffer(lanes))
     return out
