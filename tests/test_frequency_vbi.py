@@ -103,6 +103,44 @@ def test_frequencies_along_span_table():
     np.testing.assert_allclose(df.loc[0.0, "damping_ratio[0]"], 0.02, rtol=1e-6)
 
 
+def test_frequencies_along_span_columns_follow_one_mode():
+    # A nearly critically damped car (3 Hz, zeta 0.97) on a 4 Hz bridge: off the span
+    # (s = 0, L) the two are uncoupled, so the poles are each model's own; near midspan
+    # the coupling makes the car's pair overdamped. Ranked per position, the bridge's
+    # pair had moved into column 0 there and column 1 was NaN; followed by continuity,
+    # column 1 is the bridge throughout and column 0 the car, NaN where overdamped.
+    bridge = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4, damping_ratio=0.02)
+    car = vb.SprungMass.from_frequency(2e4, 3.0, 0.97)
+    pos = np.linspace(0.0, 25.0, 11)
+    df = fr.frequencies_along_span(bridge, car, pos, convective=False)
+    assert list(df.columns) == ["frequency[0] (Hz)", "damping_ratio[0]",
+                                "frequency[1] (Hz)", "damping_ratio[1]"]
+    for s in (0.0, 25.0):
+        np.testing.assert_allclose(df.loc[s].to_numpy(), [3.0, 0.97, 4.0, 0.02], rtol=1e-9)
+    assert df["frequency[1] (Hz)"].notna().all()
+    assert df["frequency[0] (Hz)"].isna().tolist() == [False, False] + [True] * 7 + [False] * 2
+    # midspan: the bridge's pair is the one oscillatory pole pair of the frozen system
+    mid = vb.frozen_system(bridge, car, 12.5, convective=False).poles()
+    mid = mid[mid.imag > 0]
+    assert mid.size == 1
+    np.testing.assert_allclose(df.loc[12.5, "frequency[1] (Hz)"], abs(mid[0]) / (2 * np.pi),
+                               rtol=1e-12)
+
+
+def test_frequencies_along_span_critically_damped_vehicle_is_not_a_pair():
+    # The notes' benchmark truck has zeta = 1.0: a double real pole, which eig splits by
+    # rounding into a pair just off the real axis. It was reported as a 0.29 Hz "pair"
+    # at s = L, pushing the bridge into column 1 there; it is real, so the table has the
+    # bridge alone, at its own first frequency wherever the truck is off the span.
+    bridge, truck = vb.examples.notes_bridge_200ft(), vb.examples.notes_benchmark_truck()
+    assert truck.damping_ratio == 1.0
+    df = fr.frequencies_along_span(bridge, truck, np.linspace(0.0, bridge.length, 9),
+                                   convective=False)
+    assert list(df.columns) == ["frequency[0] (Hz)", "damping_ratio[0]"]
+    np.testing.assert_allclose(df["frequency[0] (Hz)"].iloc[[0, -1]], bridge.frequencies[0],
+                               rtol=1e-9)
+
+
 def test_frozen_system_bad_input():
     bridge, truck = _notes_models()
     with pytest.raises(ValueError, match="speed .* is required"):

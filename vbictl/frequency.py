@@ -1128,12 +1128,48 @@ def frozen_system(bridge: Bridge, vehicle: Vehicle, position: float, *, speed: f
                  states=lin.state_labels, name=name)
 
 
-def _modes(poles) -> tuple[np.ndarray, np.ndarray]:
-    """Natural frequencies (Hz) and damping ratios of the oscillatory poles, ascending."""
-    osc = poles[poles.imag > 0]
-    wn = np.abs(osc)
-    order = np.argsort(wn)
-    return wn[order] / (2 * np.pi), -osc.real[order] / wn[order]
+#: A pole whose imaginary part is within this fraction of its magnitude is real: a
+#: critically damped pair (the notes' benchmark truck, zeta = 1) is a double root, which
+#: ``eig`` splits by rounding into a pair ~1e-8 |p| off the real axis.
+REAL_POLE_TOLERANCE = 1e-6
+
+
+def _oscillatory(poles) -> np.ndarray:
+    """The upper poles of the complex pairs (the rest overdamped or critically damped)."""
+    return poles[poles.imag > REAL_POLE_TOLERANCE * np.abs(poles)]
+
+
+def _tracked_pairs(rows) -> np.ndarray:
+    """The oscillatory poles of each position, ``(positions, modes)``, a mode a column.
+
+    Column ``k`` follows one pair by continuity: each position's poles are assigned to
+    the columns' last values by least total distance (the Hungarian assignment of
+    :func:`scipy.optimize.linear_sum_assignment`), a pole nearer no column's last value
+    than some unassigned column starts a column of its own, and a column no pole is
+    assigned to is NaN there (its pair overdamped). Ranking the pairs at each position
+    instead renumbered them where one pair was overdamped: the bridge's frequency then
+    moved from column 1 to column 0. The columns are in ascending frequency where they
+    first appear.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    columns: list[list] = []  # per column, (position, pole) of its values
+    for i, poles in enumerate(rows):
+        last = np.array([c[-1][1] for c in columns], dtype=complex)
+        taken = set()
+        if last.size and poles.size:
+            r, c = linear_sum_assignment(np.abs(poles[:, None] - last[None, :]))
+            for pi, ci in zip(r, c):
+                columns[ci].append((i, poles[pi]))
+                taken.add(pi)
+        new = [p for k, p in enumerate(poles) if k not in taken]
+        columns += [[(i, p)] for p in sorted(new, key=abs)]
+    columns.sort(key=lambda c: (c[0][0], abs(c[0][1])))
+    out = np.full((len(rows), len(columns)), np.nan, dtype=complex)
+    for k, c in enumerate(columns):
+        for i, p in c:
+            out[i, k] = p
+    return out
 
 
 def frequencies_along_span(bridge: Bridge, vehicle: Vehicle, positions: ArrayLike | None = None, *,
@@ -1143,7 +1179,11 @@ def frequencies_along_span(bridge: Bridge, vehicle: Vehicle, positions: ArrayLik
 
     The poles of :func:`frozen_system` at each position, as python-control's
     :func:`control.damp` reports them: natural frequency ``|p| / (2 pi)`` and damping
-    ratio ``-Re(p) / |p|`` of each complex pair, numbered in ascending frequency.
+    ratio ``-Re(p) / |p|`` of each complex pair. A column is one pair followed by
+    continuity from position to position (the nearest poles), numbered in ascending
+    frequency where it first appears, so that ``frequency[k]`` stays one mode across the
+    span even where another pair is overdamped; a pole within
+    :data:`REAL_POLE_TOLERANCE` of the real axis (a critically damped vehicle) is real.
 
     Parameters
     ----------
@@ -1158,7 +1198,8 @@ def frequencies_along_span(bridge: Bridge, vehicle: Vehicle, positions: ArrayLik
     -------
     pandas.DataFrame
         Index ``"position (m)"``; columns ``"frequency[k] (Hz)"`` and
-        ``"damping_ratio[k]"`` for ``k = 0, 1, ...`` (NaN where a pair is overdamped).
+        ``"damping_ratio[k]"`` for ``k = 0, 1, ...`` (NaN where the column's pair is
+        overdamped).
 
     Examples
     --------
@@ -1174,12 +1215,12 @@ def frequencies_along_span(bridge: Bridge, vehicle: Vehicle, positions: ArrayLik
     L = bridge.length
     pos = (np.linspace(0.0, L, 21) if positions is None
            else check.finite_array("positions", np.atleast_1d(positions), ndim=1, min_size=1))
-    rows = [_modes(frozen_system(bridge, vehicle, float(s), speed=speed,
-                                 bridge_start=bridge_start, convective=convective).poles())
-            for s in pos]
-    k_max = max(len(f) for f, _ in rows)
+    pairs = _tracked_pairs([_oscillatory(frozen_system(
+        bridge, vehicle, float(s), speed=speed, bridge_start=bridge_start,
+        convective=convective).poles()) for s in pos])
+    wn = np.abs(pairs)  # NaN where a column's pair is overdamped
     data = {}
-    for k in range(k_max):
-        data[f"frequency[{k}] (Hz)"] = [f[k] if k < len(f) else np.nan for f, _ in rows]
-        data[f"damping_ratio[{k}]"] = [z[k] if k < len(z) else np.nan for _, z in rows]
+    for k in range(pairs.shape[1]):
+        data[f"frequency[{k}] (Hz)"] = wn[:, k] / (2 * np.pi)
+        data[f"damping_ratio[{k}]"] = 0.0 - pairs[:, k].real / wn[:, k]  # no -0.0 if undamped
     return pd.DataFrame(data, index=pd.Index(pos, name="position (m)"))
