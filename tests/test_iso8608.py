@@ -311,6 +311,11 @@ def test_bad_input():
         vb.iso8608_profile(100.0, -0.1, gd0=1e-4)
     with pytest.raises(ValueError, match="spectrum bands"):
         vb.fit_iso8608(vb.iso8608_profile(100.0, 0.1, gd0=1e-4, seed=1), band=(1.0, 1.1))
+    # dx = 50 m: Nyquist 0.01 cycles/m, below the band's 0.011: said so, not as a band the
+    # caller never gave
+    with pytest.raises(ValueError, match=r"dx = 50 m samples no part of the ISO 8608 band"
+                                         r".*dx must be below 45.5 m"):
+        vb.iso8608_profile(5000.0, 50.0, road_class="C")
 
 
 # -- shared data: the study notes' validation profiles ----------------------------------------

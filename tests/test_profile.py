@@ -24,6 +24,11 @@ def test_core_geometry_unchanged(prof):
     assert float(prof.slope_at(2.1)) == 2.0
     with pytest.raises(ValueError, match="outside the profile"):
         prof.elevation_at(5.0)
+    # NaN fails every range comparison, so it had passed as a station (a nan elevation)
+    with pytest.raises(ValueError, match=r"x must be finite; value .*nan.* at index 1"):
+        prof.elevation_at([2.5, np.nan])
+    with pytest.raises(ValueError, match="x must be finite"):
+        prof.slope_at(np.nan)
 
 
 def test_slice(prof):

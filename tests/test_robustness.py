@@ -40,6 +40,10 @@ def test_scalars_that_overflow_or_are_missing():
         check.real("x", 10 ** 400)
     with pytest.raises(TypeError, match="x must be an array of real numbers, got None"):
         check.finite_array("x", None)
+    # an array of Python ints with one beyond the float range: numpy's OverflowError before
+    with pytest.raises(ValueError, match="elevation must be finite; a value is beyond the "
+                                         "float range"):
+        vb.Profile([0, 10 ** 400, 0], 0.1)
     with pytest.raises(TypeError, match="metadata must be a dict"):
         vb.Profile(np.zeros(5), 0.1, metadata=[1, 2])
 

@@ -299,6 +299,15 @@ def test_backends_agree_on_a_long_network_profile():
     assert np.abs(a - b).max() <= 1e-11 * a.mean()
 
 
+def test_spacing_too_coarse_for_the_initial_slope():
+    # E1926 takes the slope to the sample nearest 11 m: round(11/dx) = 0 from dx = 22 m,
+    # which was reported as a profile too short ("needs 30 m ..., the profile has 2970 m")
+    p = Profile(np.zeros(100), dx=30.0)
+    with pytest.raises(ValueError, match=r"needs dx <= 22 m; got dx = 30 m"):
+        iri(p)
+    assert iri(p, init="getpi").value == 0.0  # getpi spans at least one interval
+
+
 def test_backend_choice(monkeypatch):
     from vbictl import _backend
 

@@ -85,6 +85,9 @@ def finite_array(name: str, value, *, ndim: int | None = None, min_size: int = 0
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise TypeError(f"{name} must be an array of real numbers: {exc}") from None
+    except OverflowError:  # a Python int beyond the float range (10**400)
+        raise ValueError(f"{name} must be finite; a value is beyond the float range "
+                         f"(about 1.8e308)") from None
     if ndim is not None and arr.ndim != ndim:
         raise ValueError(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
     if arr.size < min_size:

@@ -573,6 +573,11 @@ def _iso8608_profiles(length, dx, seeds, names, *, road_class=None, gd0=None,
     gd = _resolve_gd0(road_class, gd0, which)
     nyquist = 0.5 / dx
     if band is None:
+        if nyquist <= ISO8608_BAND[0]:
+            raise ValueError(f"dx = {dx:g} m samples no part of the ISO 8608 band "
+                             f"({ISO8608_BAND[0]:g}-{ISO8608_BAND[1]:g} cycles/m): its Nyquist "
+                             f"frequency 1/(2 dx) = {nyquist:.3g} cycles/m; dx must be below "
+                             f"{0.5 / ISO8608_BAND[0]:.3g} m")
         band = (ISO8608_BAND[0], min(ISO8608_BAND[1], nyquist))
     lo, hi = _check_band(band, nyquist)
     # seed words (a uint32 array, a row each) go as they are: _realisations draws for them

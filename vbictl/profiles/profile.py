@@ -313,13 +313,13 @@ class Profile:
 
     def elevation_at(self, x: ArrayLike):
         """Elevation (m) at station(s) ``x``, linear between samples."""
-        k, frac = self._interval(x, "elevation_at")
+        k, frac = self._interval(check.finite_array("x", x), "elevation_at")
         e = self.elevation
         return e[k] + frac * (e[k + 1] - e[k])
 
     def slope_at(self, x: ArrayLike):
         """Slope at station(s) ``x``: that of the interval starting at or before ``x``."""
-        k, _ = self._interval(x, "slope_at")
+        k, _ = self._interval(check.finite_array("x", x), "slope_at")
         return self.slopes[k]
 
     # -- transformations (each returns a new Profile) -------------------------------

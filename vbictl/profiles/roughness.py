@@ -338,7 +338,11 @@ def _init_state(z, dx: float, init: str) -> np.ndarray:
     else:  # "0.5s": the slope over 0.5 s of travel at 80 km/h (11.1 m)
         k = max(1, round(0.5 * GOLDEN_CAR["speed"] / dx))
         length = k * dx
-    if k < 1 or k > n - 1:
+    if k < 1:  # only e1926 rounds 11 m to no interval at all
+        raise ValueError(f"init={init!r} takes the slope between the samples nearest 0 and "
+                         f"{length:g} m, which needs dx <= {2 * length:g} m; got dx = {dx:g} m "
+                         f"(the IRI wants samples at most 0.3 m apart: ASTM E1926)")
+    if k > n - 1:
         need = max(length, dx)
         raise ValueError(f"init={init!r} needs {need:g} m of profile after the start, "
                          f"the profile has {(n - 1) * dx:g} m")
