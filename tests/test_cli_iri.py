@@ -127,6 +127,10 @@ def test_erd_without_units_names_the_options(tmp_path, capsys):
     (["iri", "{erd}", "--segment", "0.1mph"], "--segment: '0.1mph' is not a length"),
     (["iri", "{erd}", "--start", "99mi"], "start must be in"),
     (["iri", "{erd}", "--continuous-out", "x.csv"], "needs --continuous"),
+    # checked before the report: it was printed in full, then the option refused
+    (["iri", "{erd}", "--continuous", "0ft"], "--continuous must be > 0"),
+    (["iri", "{erd}", "--continuous", "25ft", "--continuous-out", "{missing}/x.csv"],
+     "does not exist"),
     (["iri", "{bad}"], "line 2"),
     (["iri", "{erd}", "--segment", "1e-6in"], "at least the profile's spacing"),
 ])
@@ -134,6 +138,8 @@ def test_errors_are_one_line_exit_2(two_tracks, tmp_path, capsys, argv, fragment
     bad = tmp_path / "bad.csv"
     bad.write_text("0,0\n1,zero\n2,0\n")
     subs = {"{missing}": str(tmp_path / "nope.erd"), "{erd}": str(two_tracks), "{bad}": str(bad)}
-    assert cli.main([subs.get(a, a) for a in argv]) == 2
-    err = capsys.readouterr().err.strip()
+    assert cli.main([subs.get(a, a).replace("{missing}", subs["{missing}"]) for a in argv]) == 2
+    out, err = capsys.readouterr()
+    err = err.strip()
     assert err.startswith("vbictl iri: error:") and "\n" not in err and fragment in err
+    assert out == ""  # no half report before the error

@@ -82,6 +82,15 @@ def test_bad_input_exit_2(bumpy_csv, capsys, argv, message):
     assert message in err and err.count("\n") == 1
 
 
+def test_grind_kind_refused_before_the_report(bumpy_csv, capsys):
+    # the linear programmes cannot take a resting edge: said before any report (the
+    # report had been printed, then the grinding refused)
+    assert main(["straightedge", str(bumpy_csv), "--kind", "resting", "--grind",
+                 "optimal"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and "supports kind='rolling' or 'sliding'" in err
+
+
 def test_missing_file_exit_2(tmp_path, capsys):
     assert main(["straightedge", str(tmp_path / "nope.csv")]) == 2
     assert "nope.csv" in capsys.readouterr().err

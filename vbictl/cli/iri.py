@@ -7,6 +7,7 @@ Only wiring: reading (:mod:`vbictl.profiles.io`), computing
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
@@ -99,6 +100,14 @@ def run(args: argparse.Namespace) -> int:
         options["over"] = (quantity(lo, "--over", "length"),
                            quantity(hi, "--over", "length") if hi.strip() else tracks[0].end)
     segment = quantity(args.segment, "--segment", "length", positive=True)
+    # the continuous options checked before any report is printed
+    base_length = (quantity(args.continuous, "--continuous", "length", positive=True)
+                   if args.continuous else None)
+    if args.continuous_out and not args.continuous:
+        raise ValueError("--continuous-out needs --continuous LENGTH")
+    if args.continuous_out and not Path(args.continuous_out).resolve().parent.is_dir():
+        raise ValueError(f"--continuous-out: the folder of {args.continuous_out!r} does not "
+                         "exist")
     # stations in feet for a US customary report, metres otherwise
     sunit, sscale = ("ft", ft) if args.unit == "in/mi" else ("m", 1.0)
     names = [t.name or f"track {i + 1}" for i, t in enumerate(tracks)]
@@ -136,7 +145,6 @@ def run(args: argparse.Namespace) -> int:
               f"({results[0].describe_segments(sscale, sunit)})")
 
     if args.continuous:
-        base_length = quantity(args.continuous, "--continuous", "length", positive=True)
         cont = {k: v for k, v in options.items() if k != "over"}
         frames = [continuous_iri(t, base_length, **cont) for t in tracks]
         print()
@@ -153,6 +161,4 @@ def run(args: argparse.Namespace) -> int:
                 out[name] = df["iri"].to_numpy()
             out.to_csv(args.continuous_out, index=False)
             print(f"written: {args.continuous_out}")
-    elif args.continuous_out:
-        raise ValueError("--continuous-out needs --continuous LENGTH")
     return 0

@@ -79,7 +79,7 @@ def _write(path: Path, profiles: list, args) -> None:
 
 def run(args) -> int:
     """Print the report; returns 0 when every track passes (or was ground), 1 otherwise."""
-    from ..profiles.grinding import grind
+    from ..profiles.grinding import check_method_kind, grind
     from ..profiles.straightedge import check_straightedge
 
     if args.out is not None:
@@ -92,6 +92,8 @@ def run(args) -> int:
         raise ValueError("--out needs --grind (it writes the ground profile)")
     if args.max_depth and not args.grind:
         raise ValueError("--max-depth needs --grind")
+    if args.grind:  # before any report is printed
+        check_method_kind(args.grind, args.kind)
     profiles = read_profile_file(args.file, args)
     print(f"{args.file}: {args.kind} straightedge {length / station:g} {args.station_unit}, "
           f"tolerance {tolerance / inch:g} in")

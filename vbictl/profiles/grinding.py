@@ -653,6 +653,16 @@ def _resting_measure(r, m, limit):
 
 
 # --------------------------------------------------------------------------- grind
+def check_method_kind(method: str, kind: str) -> None:
+    """Refuse a straightedge ``kind`` that the grinding ``method`` cannot meet: the linear
+    programmes take the rolling or sliding edge only (a resting edge's supports move with
+    the cut, so its deviation is not linear in the surface)."""
+    if method != "iterative" and kind == "resting":
+        raise ValueError(f"method={method!r} supports kind='rolling' or 'sliding' (the "
+                         "resting straightedge is not linear in the surface); use "
+                         "method='iterative'")
+
+
 def grind(profile: Profile, length: float, tolerance: float, method: str = "optimal",
           kind: str = "rolling", max_depth: float | None = None,
           machine: GrindingMachine | None = None) -> GrindResult:
@@ -742,10 +752,7 @@ def grind(profile: Profile, length: float, tolerance: float, method: str = "opti
     # aim a hair inside the tolerance so that the result passes the check with round-off
     limit = tolerance * (1 - 1e-6)
     if method != "iterative":
-        if kind == "resting":
-            raise ValueError(f"method={method!r} supports kind='rolling' or 'sliding' (the "
-                             "resting straightedge is not linear in the surface); use "
-                             "method='iterative'")
+        check_method_kind(method, kind)
         rows, refine = straightedge_constraints(profile, length, tolerance, kind)
         if machine is not None:
             extra = [machine.lp_constraints(profile), never_rougher_constraints(profile)]
