@@ -233,6 +233,158 @@ def test_bad_study_arguments():
         monte_carlo(0, SMALL)
 
 
+# A measured road stands in as a fixed profile: 601 samples, stations 0 to 60 m, so that the
+# crossing (approach 8 m + span 20 m = 28 m) can move along it by up to 60 - 28 = 32 m
+# (class B: the wheel stays on it).
+FIXED_ROAD = vb.iso8608_profile(60.0, 0.1, road_class="B", seed=11)
+FIXED = replace(SMALL, iri=None, profile=FIXED_ROAD)
+
+
+def test_an_offset_shifts_a_fixed_profile_as_a_generated_one():
+    # Once: a fixed profile ignored offset, every cell and sample crossing it unshifted. It
+    # moves as a generated one does, shift(-offset) (the vehicle starts at its station
+    # offset): each cell is the single crossing of the shifted road, on one grid (same dt)
+    offsets = [0.0, 5.0, 10.0, 31.9]  # 31.9 m: the last station then is the span's end
+    ds = sweep({"offset": offsets}, FIXED, dt=DT)
+    bridge, vehicle, _, speed, start = FIXED.build()
+    for off in offsets:
+        road = FIXED_ROAD.shift(-off)
+        one = vb.crossing_response(bridge, vehicle, road, speed, bridge_start=start, dt=DT)
+        cell = ds.sel(offset=off)
+        assert float(cell["daf"]) == pytest.approx(one.daf(), rel=1e-10)
+        assert float(cell["max_contact_force"]) == pytest.approx(one.max_contact_force,
+                                                                 rel=1e-10)
+        assert float(cell["profile_iri"]) == pytest.approx(
+            vb.iri(road, start=0.0, over=(0.0, 28.0)).value, rel=1e-12)
+    assert len(set(ds["daf"].values.round(6))) == len(offsets)  # four roads, four DAFs
+    # the sign a generated road is shifted with: its station 0 is the unshifted road's 5 m
+    gen = replace(SMALL, max_offset=5.0)
+    assert gen.build(offset=5.0)[2].elevation_at(0.0) == pytest.approx(
+        float(gen.build()[2].elevation_at(5.0)), abs=1e-15)
+    assert FIXED.build(offset=5.0)[2].elevation_at(0.0) == pytest.approx(
+        float(FIXED_ROAD.elevation_at(5.0)), abs=1e-15)
+    # the notes' "profile position" study on a measured road: a sample is the single
+    # crossing of the road shifted by its drawn offset
+    mc = monte_carlo(3, FIXED, vary="offset", offset_range=(0.0, 30.0), seed=2, dt=DT)
+    # drawn as monte_carlo draws them: uniform in the range (no phases drawn first), on
+    # the profile's 0.1 m sample grid
+    assert mc["offset"].values.tolist() == pytest.approx(
+        np.round(np.random.default_rng(2).uniform(0.0, 30.0, 3) / 0.1) * 0.1, abs=1e-12)
+    for k in range(3):
+        one = vb.crossing_response(bridge, vehicle, FIXED_ROAD.shift(-float(mc["offset"][k])),
+                                   speed, bridge_start=start, dt=DT)
+        assert float(mc["daf"][k]) == pytest.approx(one.daf(), rel=1e-10)
+    assert float(summarize(mc).loc["daf", "std"]) > 0
+
+
+def test_an_offset_off_the_end_of_a_fixed_profile_is_named():
+    # shifted by more than 60 - 28 = 32 m (FIXED_ROAD), the road ends before the span does:
+    # the error names the offset and its range, not the engine's coverage of the shift
+    with pytest.raises(ValueError, match=r"^offset=32\.5 m moves the fixed profile \(stations "
+                       r"0 to 60 m\) off the crossing \(stations 0 to 28 m\): on it offset "
+                       r"must be in \[0, 32\] m$"):
+        sweep({"offset": [0.0, 32.5]}, FIXED, dt=DT)
+    # a Monte Carlo's range is checked before anything is drawn or run
+    with pytest.raises(ValueError, match=r"^offset_range=40 m moves .* offset_range must be in "
+                       r"\[0, 32\] m$"):
+        monte_carlo(3, FIXED, vary="offset", offset_range=(0.0, 40.0), seed=1)
+    # a road starting at 5 m needs an offset of 5 m at least; one of 20 m none will do
+    late = replace(FIXED, profile=FIXED_ROAD.shift(5.0))
+    with pytest.raises(ValueError, match=r"offset=2 m .* offset must be in \[5, 37\] m$"):
+        late.build(offset=2.0)
+    short = replace(FIXED, profile=FIXED_ROAD.slice(0.0, 20.0))
+    with pytest.raises(ValueError, match="no offset makes it cover the crossing"):
+        short.build(offset=1.0)
+
+
+def test_what_cannot_apply_to_a_fixed_profile_is_refused():
+    # a fixed profile is crossed as given: the parameters of generated roads changed nothing
+    # (a sweep over iri gave one DAF twice); each is refused, with what to do instead
+    assert studies.GENERATED_ROAD_PARAMETERS == {"iri", "iri_unit", "waviness", "realisation",
+                                                 "seed", "profile_dx", "max_offset"}
+    for name, value in [("iri", 100.0), ("iri_unit", "m/km"), ("waviness", 3.0),
+                        ("realisation", 1), ("seed", 3), ("profile_dx", 0.2),
+                        ("max_offset", 5.0)]:
+        with pytest.raises(ValueError, match=f"^{name} cannot apply to the scenario's fixed "
+                           "profile .* vary offset to move it"):
+            sweep({name: [value]}, FIXED, dt=DT)
+        with pytest.raises(ValueError, match=f"^{name} cannot apply"):
+            FIXED.build(**{name: value})
+    with pytest.raises(ValueError, match=r"^iri, waviness cannot apply"):
+        sweep({"waviness": [2.0], "speed": [15.0], "iri": [50.0]}, FIXED)
+    # random phases are draws of generated roads; the default vary is ("phase",)
+    for vary in ("phase", ("phase", "offset")):
+        with pytest.raises(ValueError, match=r"monte_carlo with a fixed profile needs "
+                           r"vary=\('offset',\)"):
+            monte_carlo(3, FIXED, vary=vary, offset_range=(0.0, 5.0))
+    with pytest.raises(ValueError, match=r"fixed profile and iri=100\.0: .* give iri=None"):
+        sweep({"speed": [15.0]}, replace(FIXED, iri=100.0))
+    with pytest.raises(ValueError, match=r"fixed profile and iri=100\.0"):
+        replace(FIXED, iri=100.0).build()
+
+
+def test_monte_carlo_argument_checks():
+    with pytest.raises(ValueError, match=r"^vary needs at least one of 'phase', 'offset', "
+                       r"got \(\)$"):
+        monte_carlo(3, SMALL, vary=())
+    with pytest.raises(ValueError, match=r"^offset_range=\(0, 10\) applies to vary='offset' "
+                       r"only, got vary=\('phase',\)$"):
+        monte_carlo(3, SMALL, offset_range=(0, 10))
+    for bad in ((10,), (0, 5, 10), 10.0):
+        with pytest.raises(ValueError, match=r"^offset_range must be a pair \(min, max\) in "
+                           "m, got"):
+            monte_carlo(3, SMALL, vary="offset", offset_range=bad)
+    text = "seed must be None, an integer >= 0 or a numpy.random.Generator, got "
+    with pytest.raises(TypeError, match=f"^{text}1.5$"):
+        monte_carlo(3, SMALL, seed=1.5)
+    with pytest.raises(TypeError, match=f"^{text}True$"):
+        monte_carlo(3, SMALL, seed=True)
+    with pytest.raises(ValueError, match=f"^{text}-1$"):
+        monte_carlo(3, SMALL, seed=-1)
+    # a Generator is a seed too (DESIGN.md 5): default_rng(4)'s draws are seed=4's
+    a = monte_carlo(2, SMALL, seed=np.random.default_rng(4), dt=DT)
+    b = monte_carlo(2, SMALL, seed=4, dt=DT)
+    np.testing.assert_array_equal(a["realisation"], b["realisation"])
+    np.testing.assert_array_equal(a["daf"], b["daf"])
+
+
+def test_offset_only_monte_carlo_of_a_generated_road_keeps_its_realisation():
+    # with vary=("offset",) a sample's cell no longer sets the realisation (a fixed profile
+    # has none); a generated road's sample is still the scenario's own realisation, shifted:
+    # the sweep cell of that offset (max_offset as the Monte Carlo sets it), to rounding
+    s = replace(SMALL, realisation=3)
+    mc = monte_carlo(3, s, vary="offset", offset_range=(0.0, 4.0), seed=5, dt=DT)
+    assert mc["realisation"].values.tolist() == [3, 3, 3]
+    same = replace(s, max_offset=float(mc["offset"].max()))
+    cells = sweep({"offset": mc["offset"].values}, same, dt=DT)
+    np.testing.assert_allclose(cells["daf"].values, mc["daf"].values, rtol=1e-12)
+
+
+def test_grid_values_are_checked_and_named():
+    # numpy took "fast" to float without the key, and True as 1 m/s
+    with pytest.raises(TypeError, match=r"^grid\['speed'\] must be an array of real numbers, "
+                       "got strings$"):
+        sweep({"speed": ["fast"]}, SMALL)
+    with pytest.raises(TypeError, match=r"^grid\['speed'\] must be an array of real numbers, "
+                       "got booleans$"):
+        sweep({"speed": [True]}, SMALL)
+    with pytest.raises(ValueError, match=r"^grid\['vehicle_mass'\] must be finite; value "
+                       r"np.float64\(nan\) at index 1$"):
+        sweep({"vehicle_mass": [1e3, np.nan]}, SMALL)
+    # numpy's SeedSequence said "expected non-negative integer", the generator "target"
+    # and "dx": the cell's own parameter is named
+    for name, value, message in [("seed", -1, "seed must be a whole number >= 0, got -1"),
+                                 ("realisation", -1,
+                                  "realisation must be a whole number >= 0, got -1"),
+                                 ("iri", -50.0, r"iri must be > 0, got -50\.0"),
+                                 ("profile_dx", 0.0, r"profile_dx must be > 0, got 0\.0")]:
+        with pytest.raises(ValueError, match=f"^{message}$"):
+            sweep({name: [value]}, SMALL)
+    # words where words are meant, and iri None (a smooth road: IRI 0) among numbers
+    ds = sweep({"iri": [None, 150.0], "start": ["slope"]}, SMALL, dt=DT)
+    assert float(ds["profile_iri"][0, 0]) == 0.0 and float(ds["profile_iri"][1, 0]) > 0
+
+
 def test_generated_profiles_are_cached_within_bounds():
     # Once: the scenario kept every generated profile, one per Monte Carlo realisation
     # (24 KB a sample: 3 GB at 10^5); it keeps the most recently used PROFILE_CACHE.

@@ -28,10 +28,15 @@ Parameters a :class:`Scenario` understands (SI units):
 ``iri``               profile IRI (``iri_unit``, in/mi by default)
 ``waviness``          ISO 8608 waviness ``w``
 ``realisation``       index of the random-phase draw
-``offset``            shift of the profile under the vehicle (m)
+``offset``            shift of the profile under the vehicle (m), of a
+                      generated or a fixed profile alike
 ``start``             how the vehicle starts: ``"slope"``, ``"rest"`` or
                       ``"equilibrium"`` (see :func:`~vbictl.start_state`)
 ===================== ====================================================
+
+A scenario with a fixed ``profile`` (a measured road) crosses it as given:
+the parameters that make generated roads (:data:`GENERATED_ROAD_PARAMETERS`)
+cannot apply to it and are refused, not ignored; ``offset`` moves it.
 """
 
 from __future__ import annotations
@@ -41,6 +46,7 @@ import hashlib
 import itertools
 import json
 import math
+import numbers
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from types import SimpleNamespace
@@ -72,14 +78,22 @@ if TYPE_CHECKING:
     from .metrics import DafSense
     from .vehicles import Vehicle
 
-__all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "METRICS", "ROAD_PARAMETERS", "SHARED_ROAD_CHUNK",
-           "DafSpeedMap", "Scenario", "daf_vs_speed", "dominant_wavelengths", "monte_carlo",
-           "summarize", "sweep"]
+__all__ = ["AASHTO_IM", "DEFAULT_CHUNK", "GENERATED_ROAD_PARAMETERS", "METRICS",
+           "ROAD_PARAMETERS", "SHARED_ROAD_CHUNK", "DafSpeedMap", "Scenario", "daf_vs_speed",
+           "dominant_wavelengths", "monte_carlo", "summarize", "sweep"]
 
 #: The cell parameters a cell's road depends on (:meth:`Scenario._key` and the offset's
 #: shift); a cell that sets none of them crosses the scenario's own road.
 ROAD_PARAMETERS = frozenset({"iri", "iri_unit", "waviness", "realisation", "seed",
                              "profile_dx", "approach", "span", "max_offset", "offset"})
+
+#: The cell parameters that make a generated road (all of :data:`ROAD_PARAMETERS` but the
+#: crossing's geometry and the offset): a fixed profile is crossed as given, so a scenario
+#: with one refuses them rather than ignore them.
+GENERATED_ROAD_PARAMETERS = ROAD_PARAMETERS - {"approach", "span", "offset"}
+
+#: The scenario parameters whose values are words, not numbers (checked by their own rules).
+TEXT_PARAMETERS = frozenset({"iri_unit", "start"})
 
 #: Generated profiles a :class:`Scenario` keeps for reuse (the most recently used).
 PROFILE_CACHE = 64
@@ -128,7 +142,8 @@ class Scenario:
     ISO 8608 profile of the given ``waviness`` and ``realisation`` (seeded by
     ``(seed, realisation, waviness)``, so it does not depend on how the study is
     chunked) scaled to ``iri``; a smooth road if ``iri`` is None. ``offset``
-    shifts the profile under the vehicle.
+    shifts the profile under the vehicle, a generated or a fixed one alike: the
+    vehicle starts at the profile's station ``offset``.
 
     Parameters
     ----------
@@ -153,7 +168,8 @@ class Scenario:
     approach : float
         Approach length before the span (m); default 100 ft.
     iri : float or None
-        Profile IRI in ``iri_unit``; None for a smooth road (unless ``profile``).
+        Profile IRI in ``iri_unit``; None for a smooth road, and with ``profile``
+        (a fixed profile is not scaled).
     iri_unit : {"in/mi", "m/km"}
         Unit of ``iri``.
     waviness : float
@@ -161,13 +177,17 @@ class Scenario:
     realisation : int
         Index of the random-phase draw.
     offset : float
-        Shift of the profile under the vehicle (m), >= 0.
+        Shift of the profile under the vehicle (m), >= 0: the profile's stations
+        move back by ``offset``. A shifted fixed profile must still cover the
+        crossing, its station 0 to the span's end.
     max_offset : float
         Generated profiles are long enough for shifts up to this (sweeps set it
         from their offsets); the length enters the random draw, so keep it equal
         to compare studies.
     profile : Profile, optional
-        A fixed road instead of generated ones.
+        A fixed road instead of generated ones, crossed as given: the parameters
+        of generated roads (:data:`GENERATED_ROAD_PARAMETERS`) cannot be set in
+        a cell or swept with it.
     profile_dx : float
         Spacing of generated profiles (m); default 1 in.
     seed : int
@@ -222,10 +242,12 @@ class Scenario:
         ``crossed``, a dict, receives ``id(profile): (profile, (lo, hi), iri)`` for the
         profiles generated here: the IRI (m/km) of the stretch crossed, stations ``lo``
         (0) to ``hi`` (the span's end), from the scaling's own run of the IRI filter."""
-        unknown = set().union(*cells) - set(self.parameters())
+        names = set().union(*cells)
+        unknown = names - set(self.parameters())
         if unknown:
             raise ValueError(f"unknown scenario parameter(s) {sorted(unknown)}; "
                              f"known: {', '.join(self.parameters())}")
+        self._check_fixed(names)
         # each cell's values as attributes (what a replaced scenario would hold: the class
         # checks nothing on construction), without building a frozen dataclass per cell
         # (a tenth of a sweep's time outside the engine)
@@ -233,9 +255,18 @@ class Scenario:
         ps = [SimpleNamespace(**{**base, **params}) if params else self for params in cells]
         # the scenario's own values once, a cell's where it sets them
         for values in [base, *(params for params in cells if params)]:
-            for key in ("n_modes", "realisation", "seed"):  # counts: 1.7 modes is an error
-                if key in values and type(values[key]) is not int:  # an int is whole
-                    _whole(key, values[key])
+            # counts and indices: 1.7 modes is an error, and so is a seed numpy refuses
+            for key, least in (("n_modes", 1), ("realisation", 0), ("seed", 0)):
+                if key in values:
+                    value = values[key]
+                    if (value if type(value) is int else _whole(key, value)) < least:
+                        raise ValueError(f"{key} must be a whole number >= {least}, got "
+                                         f"{value!r}")
+            # named here: the generator's own checks name its arguments (target, dx)
+            if values.get("iri") is not None:
+                check.positive("iri", values["iri"])
+            if "profile_dx" in values:
+                check.positive("profile_dx", values["profile_dx"])
             if "start" in values:
                 check.choice("start", values["start"], START_CONVENTIONS)
         members = []
@@ -258,6 +289,23 @@ class Scenario:
             member[2] = profile
         return [tuple(m) for m in members]
 
+    def _check_fixed(self, names) -> None:
+        """Refuse what cannot apply to the scenario's fixed profile, if it has one: an
+        ``iri`` of its own, and the parameters of generated roads among ``names`` (a
+        cell's or a grid's), which would change nothing."""
+        if self.profile is None:
+            return
+        if self.iri is not None:
+            raise ValueError(f"the scenario has a fixed profile and iri={self.iri!r}: a fixed "
+                             "profile is crossed as given, not scaled to an IRI; give iri=None, "
+                             "or no profile to generate roads")
+        given = sorted(GENERATED_ROAD_PARAMETERS.intersection(names))
+        if given:
+            raise ValueError(f"{', '.join(given)} cannot apply to the scenario's fixed profile "
+                             "(it is crossed as given; these parameters make generated roads): "
+                             "vary offset to move it under the vehicle, or give the scenario "
+                             "an iri and no profile to generate roads")
+
     def _profiles(self, ps, keys, crossed=None) -> list:
         """The profiles of some parameter sets (replaced scenarios) with their :meth:`_key`,
         those not cached generated together (:meth:`_generate`)."""
@@ -274,9 +322,18 @@ class Scenario:
             self._cache[key] = bases[key]._detached()
         while len(self._cache) > PROFILE_CACHE:
             self._cache.pop(next(iter(self._cache)))
-        return [p.profile if key is None
-                else bases[key].shift(-check.nonnegative("offset", p.offset)) if p.offset
-                else bases[key] for p, key in zip(ps, keys)]
+        roads = []
+        for p, key in zip(ps, keys):
+            road = p.profile if key is None else bases[key]  # None: a smooth road
+            if road is not None and p.offset:
+                # a fixed profile moves as a generated one does; only a generated one is
+                # made long enough for the shift (max_offset), a fixed one must be
+                offset = check.nonnegative("offset", p.offset)
+                if key is None:
+                    _check_offset("offset", offset, road, p.approach, p.span)
+                road = road.shift(-offset)
+            roads.append(road)
+        return roads
 
     def _key(self, p):
         """Everything a generated profile depends on (its length changes its spectrum lines,
@@ -358,6 +415,19 @@ def _seed_words(*values: int):
 def _is_word(value: int) -> bool:
     """Whether numpy takes ``value`` as one uint32 word of a seed's entropy, itself."""
     return 0 <= value < 2**32
+
+
+def _check_offset(name, offset, profile, approach, span) -> None:
+    """Refuse an offset that moves a fixed profile off the crossing: shifted back by it,
+    the profile must still cover the vehicle's start (station 0) to the span's end, as the
+    engine checks it (to 1e-9 m), so that the error names the offset, not the shift."""
+    lo, hi = profile.start, profile.end - (approach + span)
+    if not lo - 1e-9 <= offset <= hi + 1e-9:
+        allowed = (f"on it {name} must be in [{max(lo, 0.0):g}, {hi:g}] m"
+                   if hi >= max(lo, 0.0) else "no offset makes it cover the crossing")
+        raise ValueError(f"{name}={offset:g} m moves the fixed profile (stations "
+                         f"{profile.start:g} to {profile.end:g} m) off the crossing (stations "
+                         f"0 to {approach + span:g} m): {allowed}")
 
 
 def _whole(name, value) -> int:
@@ -660,6 +730,7 @@ def _check_scenario(scenario, names):
     if unknown:
         raise ValueError(f"unknown parameter(s) {sorted(unknown)}; known: "
                          f"{', '.join(Scenario.parameters())}")
+    scenario._check_fixed(names)  # before any chunk runs
     return scenario
 
 
@@ -676,6 +747,10 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: StaticConvent
         ``{parameter: values}``; parameter names are :meth:`Scenario.parameters`
         (e.g. ``bridge_frequency``, ``vehicle_mass``, ``speed``, ``iri``,
         ``waviness``, ``realisation``, ``offset``). Each becomes a dimension.
+        Values are real numbers (``iri`` may also be None, a smooth road), those of
+        ``iri_unit`` and ``start`` strings. With a fixed ``scenario.profile`` the
+        parameters of generated roads (:data:`GENERATED_ROAD_PARAMETERS`) are
+        refused; ``offset`` shifts it.
     scenario : Scenario, optional
         The values of everything not swept (default: the notes' set).
     static, window, sense
@@ -717,6 +792,9 @@ def sweep(grid: dict, scenario: Scenario | None = None, *, static: StaticConvent
     for n, v in zip(names, values):
         if v.ndim != 1 or v.size == 0:
             raise ValueError(f"grid[{n!r}] must be a non-empty 1-D sequence of values")
+        if n not in TEXT_PARAMETERS:  # numbers: "fast" or True is no speed
+            check.finite_array(f"grid[{n!r}]", [x for x in v.tolist()
+                                               if not (n == "iri" and x is None)])
     if "offset" in grid:
         scenario = replace(scenario, max_offset=max(scenario.max_offset, float(np.max(
             values[names.index("offset")]))))
@@ -796,7 +874,8 @@ class _Checkpoint:
 # --------------------------------------------------------------------------- Monte Carlo
 def monte_carlo(n_samples: int, scenario: Scenario | None = None, *,
                 vary: Sequence[Literal["phase", "offset"]] = ("phase",),
-                offset_range: tuple[float, float] | None = None, seed: int | None = None,
+                offset_range: tuple[float, float] | None = None,
+                seed: int | np.random.Generator | None = None,
                 static: StaticConvention = "model", window: None | str | tuple[float, float] = None,
                 sense: DafSense = "down", dt: float | None = None, chunk_size: int | None = None,
                 client: object | None = None, checkpoint: str | os.PathLike | None = None,
@@ -808,16 +887,19 @@ def monte_carlo(n_samples: int, scenario: Scenario | None = None, *,
     n_samples : int
         Draws, >= 1.
     scenario : Scenario
-        Must set ``iri`` (and ``waviness``) unless it carries a fixed ``profile``.
+        Must set ``iri`` (and ``waviness``) unless it carries a fixed ``profile``;
+        a fixed profile has no phases to draw, so needs ``vary=("offset",)``.
     vary : tuple of {"phase", "offset"}
-        ``"phase"``: each sample is a new random-phase realisation (the notes'
-        "phase angle" study); ``"offset"``: each sample shifts the profile by a
-        random distance in ``offset_range``, rounded to a whole number of profile
-        samples (the notes' "profile position" study).
+        At least one. ``"phase"``: each sample is a new random-phase realisation
+        (the notes' "phase angle" study; generated roads only); ``"offset"``: each
+        sample shifts the profile by a random distance in ``offset_range``, rounded
+        to a whole number of profile samples (the notes' "profile position" study).
     offset_range : (float, float), optional
-        Range of offsets (m), required with ``"offset"``.
-    seed : int, optional
-        Equal seeds give equal studies.
+        ``(min, max)`` of the offsets (m), ``0 <= min <= max``; required with
+        ``"offset"``, refused without it. A fixed profile shifted by ``max`` must
+        still cover the crossing.
+    seed : int or numpy.random.Generator, optional
+        Of the draws, an int >= 0; equal seeds give equal studies.
     static, window, sense, dt, chunk_size, client, checkpoint, show_progress
         As in :func:`sweep`.
 
@@ -839,21 +921,46 @@ def monte_carlo(n_samples: int, scenario: Scenario | None = None, *,
     vary = tuple([vary] if isinstance(vary, str) else vary)
     for v in vary:
         check.choice("vary", v, ("phase", "offset"))
+    if not vary:  # n copies of one crossing
+        raise ValueError("vary needs at least one of 'phase', 'offset', got ()")
     if scenario.iri is None and scenario.profile is None:
         raise ValueError("monte_carlo needs a rough road: give the scenario an iri or a profile")
+    if scenario.profile is not None and "phase" in vary:
+        raise ValueError(f"monte_carlo with a fixed profile needs vary=('offset',), got "
+                         f"vary={vary!r}: random phases make generated roads (give the "
+                         "scenario an iri and no profile for those)")
+    if offset_range is not None and "offset" not in vary:
+        raise ValueError(f"offset_range={offset_range!r} applies to vary='offset' only, got "
+                         f"vary={vary!r}")
     check.choice("static", static, STATIC_CONVENTIONS)
     check.choice("sense", sense, DAF_SENSES)
+    if not (seed is None or isinstance(seed, np.random.Generator)):
+        # numpy's own refusals name no parameter (SeedSequence, "expected non-negative")
+        text = f"seed must be None, an integer >= 0 or a numpy.random.Generator, got {seed!r}"
+        if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
+            raise TypeError(text)
+        if seed < 0:
+            raise ValueError(text)
     rng = np.random.default_rng(seed)
     realisations = (rng.integers(0, 2**31, n) if "phase" in vary
                     else np.full(n, scenario.realisation))
     if "offset" in vary:
         if offset_range is None:
             raise ValueError("vary='offset' needs offset_range=(min, max) in m")
-        lo = check.nonnegative("offset_range[0]", offset_range[0])
-        hi = check.nonnegative("offset_range[1]", offset_range[1])
+        try:
+            lo, hi = offset_range
+        except (TypeError, ValueError):
+            raise ValueError(f"offset_range must be a pair (min, max) in m, got "
+                             f"{offset_range!r}") from None
+        lo = check.nonnegative("offset_range[0]", lo)
+        hi = check.nonnegative("offset_range[1]", hi)
         if hi < lo:
             raise ValueError(f"offset_range must be (min, max) with min <= max, got "
                              f"{tuple(offset_range)!r}")
+        if scenario.profile is not None:  # before any chunk runs, whatever is drawn
+            for end in (lo, hi):
+                _check_offset("offset_range", end, scenario.profile, scenario.approach,
+                              scenario.span)
         # Drawn on the profile's sample grid: every sample of the batch then shares one
         # integration grid, so a sample equals its own single crossing to rounding (1e-14:
         # a batch, or another chunk size, sums in another order).
@@ -862,7 +969,9 @@ def monte_carlo(n_samples: int, scenario: Scenario | None = None, *,
     else:
         offsets = np.full(n, float(scenario.offset))
     scenario = replace(scenario, max_offset=max(scenario.max_offset, float(offsets.max())))
-    cells = [{"realisation": int(r), "offset": float(o)} for r, o in zip(realisations, offsets)]
+    # the realisation is a cell's own only where it is drawn (a fixed profile has none)
+    cells = ([{"realisation": int(r), "offset": float(o)} for r, o in zip(realisations, offsets)]
+             if "phase" in vary else [{"offset": float(o)} for o in offsets])
     options = {"static": static, "window": window, "sense": sense, "dt": dt}
     flat = _run_cells(scenario, cells, options, chunk_size=chunk_size, client=client,
                       checkpoint=checkpoint, show_progress=show_progress, desc="monte carlo")
