@@ -187,6 +187,21 @@ def test_checkpoint_refuses_corrupt_and_foreign_chunks(tmp_path):
     assert not list((tmp_path / "a").glob(".chunk-*"))  # no temporary file left behind
 
 
+def test_a_cached_road_reports_the_crossed_iri_it_was_made_with():
+    # A generated road's profile_iri comes from its scaling's own IRI run (the scale factor
+    # times the raw road's); a chunk that found the road in the scenario's cache recomputed
+    # it from the scaled road, 2e-15 away, so the value depended on the chunking (and on
+    # which dask worker had made the road). Each chunk of one cell, after the first, finds
+    # the road cached: the dataset equals one chunk of all cells, and a second run's.
+    grid = {"bridge_frequency": [2.0, 3.0, 4.0], "speed": [15.0, 20.0]}
+    whole = sweep(grid, SMALL, dt=DT, chunk_size=6)
+    again = sweep(grid, SMALL, dt=DT, chunk_size=1)
+    xr.testing.assert_identical(again, whole)
+    s = replace(SMALL)
+    first = sweep(grid, s, dt=DT)
+    xr.testing.assert_identical(sweep(grid, s, dt=DT), first)
+
+
 def test_dask_local_cluster_equals_in_process():
     distributed = pytest.importorskip("distributed")
     grid = {"bridge_frequency": [2.0, 3.0, 4.0], "speed": [15.0, 20.0]}

@@ -225,6 +225,12 @@ class Scenario:
     seed: int = 0
     start: str = "slope"
     _cache: dict = field(default_factory=dict, init=False, compare=False, repr=False)
+    #: Per key of :attr:`_cache`, the ``(span, iri)`` its profile's generation found for the
+    #: stretch crossed (``_generate``'s ``crossed``), so that a cached road reports the value
+    #: it did when made: the IRI of the scaled road recomputed differed by rounding (2e-15),
+    #: so a cell's ``profile_iri`` had depended on whether its chunk made the road or found
+    #: it, hence on the chunking and on which dask worker ran what.
+    _crossed_cache: dict = field(default_factory=dict, init=False, compare=False, repr=False)
 
     @classmethod
     def parameters(cls) -> list[str]:
@@ -313,6 +319,11 @@ class Scenario:
         # in the cache and took it out, and every other cell generated it again)
         last_use = {key: i for i, key in enumerate(keys) if key is not None}
         bases = {key: self._cache.pop(key, None) for key in last_use}
+        found = {key: self._crossed_cache.pop(key, None) for key in last_use}
+        crossed = {} if crossed is None else crossed  # what the cache keeps, asked or not
+        for key, known in found.items():  # a cached road's crossed IRI, as when it was made
+            if bases[key] is not None and known is not None:
+                crossed[id(bases[key])] = (bases[key], *known)
         missing = {key: ps[i] for key, i in last_use.items() if bases[key] is None}
         bases.update(self._generate(list(missing.values()), list(missing), crossed))
         # most recently used last; a Monte Carlo draws a new realisation per sample, so the
@@ -320,8 +331,13 @@ class Scenario:
         # its profiles' own samples, not the blocks of the chunks they were made in
         for key in sorted(last_use, key=last_use.get)[-PROFILE_CACHE:]:
             self._cache[key] = bases[key]._detached()
+            known = crossed.get(id(bases[key]))
+            if known is not None:
+                self._crossed_cache[key] = known[1:]
         while len(self._cache) > PROFILE_CACHE:
-            self._cache.pop(next(iter(self._cache)))
+            oldest = next(iter(self._cache))
+            del self._cache[oldest]
+            self._crossed_cache.pop(oldest, None)
         roads = []
         for p, key in zip(ps, keys):
             road = p.profile if key is None else bases[key]  # None: a smooth road
