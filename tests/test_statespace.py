@@ -8,6 +8,7 @@ the signal names. The textbook realisations are sometimes other coordinates than
 """
 
 import copy
+import inspect
 import pickle
 import warnings
 
@@ -273,6 +274,37 @@ def test_models_copy_pickle_and_interconnect(model):
     assert isinstance(sys, ct.InterconnectedSystem) and sys.nstates == model.nstates
 
 
+def test_every_copy_keeps_what_a_user_changed(model):
+    """copy.copy and pickle carry python-control's names over, as deepcopy and copy() do."""
+    inputs = [f"in{i}" for i in range(model.ninputs)]
+    outputs = [f"out{i}" for i in range(model.noutputs)]
+    states = [f"x{i}" for i in range(model.nstates)]
+    model.update_names(name="renamed", inputs=inputs, outputs=outputs, states=states)
+    model.note = "as measured"                      # a user's own attribute, kept by deepcopy
+    once = pickle.loads(pickle.dumps(model))
+    for dup in (copy.copy(model), copy.deepcopy(model), once, pickle.loads(pickle.dumps(once))):
+        assert type(dup) is type(model) and dup is not model
+        assert (dup.name, dup.input_labels, dup.output_labels, dup.state_labels, dup.note) == (
+            "renamed", inputs, outputs, states, "as measured")
+        # still the same immutable model (the constructor made it)
+        np.testing.assert_array_equal(dup.A, model.A)
+        assert not dup.A.flags.writeable
+        with pytest.raises(AttributeError, match="read-only"):
+            dup.A = model.A
+
+
+def test_an_unchanged_model_pickles_as_its_arguments():
+    truck = vb.SprungMass(1000.0, 4e5, 2e3, name="truck")
+    unbuilt = pickle.dumps(truck)
+    assert truck.poles().size == 2                  # built now
+    # the constructor arguments (with the name) alone, built or not: no python-control state
+    assert pickle.dumps(truck) == unbuilt and b"input_index" not in unbuilt
+    truck.update_names(inputs=["w"])
+    renamed = pickle.dumps(truck)
+    assert b"input_index" in renamed and b"state_index" not in renamed  # only what changed
+    assert copy.copy(truck).input_labels == ["w"]
+
+
 def test_a_model_is_one_object_to_numpy(model):
     # StateSpace indexes signals (sys[out, in]); with a len() too numpy would take a model
     # for a sequence, so no model has one (a group's members are group.vehicles)
@@ -392,6 +424,42 @@ def test_statespace_method_is_deprecated():
     assert old.input_labels == ["zc", "zc_dot"] and old.name == "vehicle"
     with pytest.warns(DeprecationWarning, match="is a control.StateSpace"):
         assert vb.LumpedBridge(1e5, 4e7, 30.0).statespace().name == "bridge"
+
+
+def test_crossing_response_plot_takes_python_controls_keywords_too():
+    """resp.plot() is the crossing plot; with a time_response_plot keyword it is
+    python-control's TimeResponseData.plot, as ct.time_response_plot(resp, ...) is."""
+    import matplotlib.pyplot as plt
+
+    bridge = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
+    resp = vb.crossing_response(bridge, vb.SprungMass.from_frequency(5e3, 3.0, 0.1), None, 20.0)
+    # the crossing plot, a matplotlib line keyword passed on: 3 rows against position
+    vbi = resp.plot(linestyle="--", color="k")
+    line = vbi.lines[0, 0][0]
+    assert vbi.axes.shape == (3, 1) and line.get_linestyle() == "--"
+    np.testing.assert_array_equal(line.get_xdata(), resp.position)
+    # python-control's: 3 outputs then 2 inputs (r, r_dot), one row each, against time
+    pc = resp.plot(plot_inputs=True)
+    direct = ct.time_response_plot(resp, plot_inputs=True)
+    assert pc.axes.shape == direct.axes.shape == (5, 1)
+    assert [a.get_ylabel() for a in pc.axes[:, 0]] == [a.get_ylabel() for a in direct.axes[:, 0]]
+    np.testing.assert_array_equal(pc.lines[0, 0][0].get_xdata(), resp.time)
+    np.testing.assert_array_equal(pc.lines[0, 0][0].get_ydata(), resp.outputs[0])
+    assert resp.plot("r:", overlay_signals=True).axes.shape == (1, 1)  # all 3 outputs, one axes
+    with pytest.raises(TypeError, match=r"\['x_unit'\] of the crossing plot .*"
+                                        r"\['plot_inputs'\] of python-control's"):
+        resp.plot(x_unit=0.3048, plot_inputs=True)
+    with pytest.raises(TypeError, match="format string 'r:'.*linestyle="):
+        resp.plot("r:")
+    with pytest.raises(TypeError, match=r"\['overlay_signals'\].*"
+                                        r"control\.time_response_plot\(response, overlay_"):
+        vb.plotting.crossing_plot(resp, overlay_signals=True)
+    plt.close("all")
+    # every named keyword of the installed time_response_plot is routed, less the three
+    # both plots take (its **kwargs ones are read off its docstring, so listed by hand)
+    named = set(inspect.signature(ct.time_response_plot).parameters) - {
+        "data", "fmt", "kwargs", "ax", "label", "title"}
+    assert named <= vb.CrossingResponse._TIME_RESPONSE_PLOT_KEYWORDS
 
 
 def test_crossings_never_build_the_python_control_part():

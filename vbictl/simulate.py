@@ -712,12 +712,70 @@ class CrossingResponse(ct.TimeResponseData):
                              f"{at:g} m (it has {other.output_points.tolist()})")
         return float(np.max(np.abs(other.y[other._slices["deflection"]][hit[0]])))
 
-    def plot(self, *args, **kwargs):
-        """Deflection, contact force and acceleration against position (see
-        :func:`vbictl.plotting.crossing_plot`)."""
+    #: Keywords of control.time_response_plot (python-control 0.10: its named parameters
+    #: and the "Other Parameters" it takes out of its **kwargs) that the crossing plot does
+    #: not take (both take ``ax``, ``label`` and ``title``): given one, :meth:`plot` is
+    #: python-control's.
+    _TIME_RESPONSE_PLOT_KEYWORDS = frozenset({
+        "add_initial_zero", "input_props", "legend_loc", "legend_map", "output_props",
+        "overlay_signals", "overlay_traces", "plot_inputs", "plot_outputs", "rcParams",
+        "relabel", "sharex", "sharey", "show_legend", "time_label", "trace_labels",
+        "trace_props", "transpose"})
+
+    def plot(self, *fmt, **kwargs):
+        """Deflection, contact force and acceleration against position; python-control's
+        plot of every signal against time when given one of its keywords.
+
+        Without a keyword of ``control.time_response_plot``, the crossing plot: see
+        :func:`vbictl.plotting.crossing_plot` for the keywords (units, labels, ``ax``,
+        ``label``, ``title``, matplotlib line properties). With one (``plot_inputs``,
+        ``overlay_signals``, ``transpose``, ``sharey``...) it is
+        ``TimeResponseData.plot``: ``control.time_response_plot(self, *fmt, **kwargs)``,
+        where ``ax``, ``label`` and ``title`` are python-control's. Keywords of both
+        figures together are a TypeError.
+
+        Parameters
+        ----------
+        *fmt : str
+            A matplotlib format string, for python-control's plot only (the crossing
+            plot takes line properties as keywords, e.g. ``linestyle="--"``).
+        **kwargs
+            Keywords of one of the two plots.
+
+        Returns
+        -------
+        control.ControlPlot
+
+        Examples
+        --------
+        >>> import vbictl as vb
+        >>> b = vb.SimplySupportedBeam.from_frequency(20.0, 4.0, mass=5e4)
+        >>> resp = vb.crossing_response(b, vb.SprungMass.from_frequency(5e3, 3.0, 0.1),
+        ...                             speed=20.0)
+        >>> resp.plot(linestyle="--").axes.shape          # the crossing plot
+        (3, 1)
+        >>> resp.plot(plot_inputs=True).axes.shape        # python-control's: 3 outputs, 2 inputs
+        (5, 1)
+        """
         from .plotting import crossing_plot
 
-        return crossing_plot(self, *args, **kwargs)
+        theirs = sorted(kwargs.keys() & self._TIME_RESPONSE_PLOT_KEYWORDS)
+        if not theirs:
+            if fmt:
+                raise TypeError(
+                    f"plot() got the format string {fmt[0]!r}, which only python-control's "
+                    f"figure takes (with one of its keywords, e.g. plot_inputs=True); give "
+                    f"the crossing plot line properties as keywords, e.g. linestyle='--'")
+            return crossing_plot(self, **kwargs)
+        # the crossing plot's own keywords (all keyword-only), less those both plots take
+        ours = sorted(kwargs.keys() & (crossing_plot.__kwdefaults__.keys()
+                                       - {"ax", "label", "title"}))
+        if ours:
+            raise TypeError(
+                f"plot() got keywords of two figures: {ours} of the crossing plot "
+                f"(vbictl.plotting.crossing_plot) and {theirs} of python-control's "
+                f"(control.time_response_plot); give one figure's")
+        return ct.time_response_plot(self, *fmt, **kwargs)
 
 
 # --------------------------------------------------------------------------- single crossing

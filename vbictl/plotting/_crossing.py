@@ -47,6 +47,13 @@ def crossing_plot(response, *, x_unit: float = 1.0, x_label: str = "front-axle s
         ``axes`` and ``lines`` of shape ``(3, 1)``: deflection, contact force,
         acceleration.
 
+    Raises
+    ------
+    TypeError
+        For a keyword of ``control.time_response_plot`` (``plot_inputs``,
+        ``overlay_signals``...): that is another figure, every signal against time,
+        drawn by ``response.plot(...)`` or ``control.time_response_plot(response, ...)``.
+
     Examples
     --------
     >>> import vbictl as vb
@@ -61,6 +68,16 @@ def crossing_plot(response, *, x_unit: float = 1.0, x_label: str = "front-axle s
     >>> len(again.lines[0, 0]), len(cplt.axes[0, 0].lines)
     (1, 2)
     """
+    from ..simulate import CrossingResponse  # which keywords are python-control's plot's
+
+    theirs = sorted(line_kwargs.keys() & CrossingResponse._TIME_RESPONSE_PLOT_KEYWORDS)
+    if theirs:
+        # else matplotlib refuses them as line properties, not saying why
+        raise TypeError(
+            f"crossing_plot() got control.time_response_plot keyword(s) {theirs}; for "
+            f"python-control's plot of every signal against time call "
+            f"response.plot({theirs[0]}=...) or "
+            f"control.time_response_plot(response, {theirs[0]}=...)")
     if ax is None:
         fig, axes = plt.subplots(3, 1, sharex=True, squeeze=False, figsize=(8, 7),
                                  layout="constrained")
