@@ -18,7 +18,7 @@ import vbictl as vb
 from vbictl import examples
 from vbictl.assessment import read_vehicles_csv
 from vbictl.cli import main
-from vbictl.units import ft, inch, mile, mph, slinch
+from vbictl.units import ft, inch, lbf, mile, mph, slinch
 
 CHROMIUM = Path("/usr/bin/chromium")
 REPORT_FILES = ["report.html", "summary.json", "crossings.csv", "remedy_crossings.csv",
@@ -330,6 +330,60 @@ def test_vehicle_table(tmp_path, capsys):
     rc, _, err = _run(["assess", "--example", "--vehicles", str(bad), "--out", str(tmp_path)],
                       capsys)
     assert rc == 2 and "bad.csv, line 3" in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("text, where, message", [
+    # lbf is a force: 77200 lbf was read as 343,403 kg (newtons taken for kilograms)
+    ("name,mass [lbf],frequency [Hz]\ntruck,77200,3.2\n", "line 1, column 2 ('mass [lbf]')",
+     "[lbf] is not a unit of mass; mass units: kg, slinch, slug"),
+    ("name,mass [slinch],frequency [kg]\ntruck,200,3.2\n",
+     "line 1, column 3 ('frequency [kg]')", "[kg] is not a unit of frequency; frequency units: Hz"),
+    ("name,mass [slinch],stiffness [lbf]\ntruck,200,80852\n",
+     "line 1, column 3 ('stiffness [lbf]')",
+     "[lbf] is not a unit of stiffness; stiffness units: N/m, kN/m, lbf/in, lb/in, kip/in, "
+     "kip/ft"),
+    ("name,mass [slinch],frequency [Hz],damping_ratio [Hz]\ntruck,200,3.2,0.2\n",
+     "line 1, column 4 ('damping_ratio [Hz]')",
+     "damping_ratio takes no unit: a fraction of critical damping; got [Hz]"),
+    ("name,mass [slinch],stiffness [lbf/in],damping [lbf/in]\ntruck,200,80852,100\n",
+     "line 1, column 4 ('damping [lbf/in]')", "damping takes no unit: a coefficient in N s/m"),
+    # two mass columns: the last one won
+    ("name,mass [slinch],mass [kg],frequency [Hz]\ntruck,200,3,3.2\n",
+     "line 1, column 3 ('mass [kg]')", "column 'mass' is also column 2; give each column once"),
+    # a length in a mass cell was read as 60.96 kg
+    ("name,mass,frequency,damping_ratio\ntruck,200ft,3.2Hz,0.2\n", "line 2",
+     "mass (column 2): '200ft' is not a mass; mass units: kg, slinch, slug"),
+    ("name,mass,frequency,damping_ratio\ntruck,200slinch,3.2Hz,0.2Hz\n", "line 2",
+     "damping_ratio (column 4): '0.2Hz' is not a plain number; damping_ratio takes no unit"),
+    # the quarter car's frequency is its own: a value given here was not used
+    ("name,type,mass [slinch],frequency [Hz]\ngc,golden-car,200,9.9\n", "line 2",
+     "a golden-car row takes only mass, got frequency"),
+])
+def test_vehicle_table_refuses_units_of_the_wrong_kind(tmp_path, text, where, message):
+    table = tmp_path / "v.csv"
+    table.write_text(text)
+    with pytest.raises(ValueError) as exc:
+        read_vehicles_csv(table)
+    assert str(exc.value).startswith(f"{table}, {where}: {message}")
+
+
+def test_vehicle_table_si_without_units(tmp_path):
+    # A number without a unit is SI in every column. Both rows are the notes' test truck:
+    # 200 slinch = 200 lbf s^2/in = 35025.367 kg, 80852 lbf/in = 14159355 N/m (3.2 Hz) and
+    # c = 2 zeta sqrt(k m) = 2 * 0.2 * sqrt(14159355 * 35025.367) = 281691 N s/m, the SI
+    # values printed to 8 digits (rel 1e-7).
+    table = tmp_path / "si.csv"
+    table.write_text("name,mass,stiffness,damping\n"
+                     "si,35025.367,14159355,281691\n"
+                     "us,200slinch,80852lbf/in,281691\n")
+    fleet = read_vehicles_csv(table)
+    assert list(fleet) == ["si", "us"]
+    for truck in fleet.values():
+        assert truck.mass == pytest.approx(200 * slinch, rel=1e-7)
+        assert truck.stiffness == pytest.approx(80852 * lbf / inch, rel=1e-7)
+        assert truck.damping == 281691.0
+        assert truck.frequencies[0] == pytest.approx(3.2, rel=1e-5)
+        assert truck.damping_ratio == pytest.approx(0.2, rel=1e-6)
 
 
 def test_report_folder_holds_one_run(tmp_path, monkeypatch):

@@ -221,3 +221,26 @@ def test_real_profiles_ground_to_each_spec(name, spec, request):
     # measured on the example before the machine existed: the unconstrained grind's
     # largest slope 0.27 against the road's 0.031 (a cut no grinder makes); never again
     assert np.abs(np.diff(g.profile.elevation)).max() <= np.abs(np.diff(p.elevation)).max()
+
+
+def test_resting_measure_updates_every_window_a_cut_reaches():
+    # The iterative resting grind recomputes only the windows a lowered sample lies in.
+    # With L/dx not whole an edge's far end lies between its last sample and the next, so
+    # a cut at sample j also moves the edge placed m + 1 samples before it; that window had
+    # kept its old gap. After each cut the incremental state equals a full recomputation.
+    from vbictl.profiles.grinding import _resting_measure
+    from vbictl.profiles.straightedge import _resting, _samples
+
+    rng = np.random.default_rng(3)
+    p = vb.Profile(np.cumsum(rng.normal(0.0, 1e-3, 400)), dx=0.25)
+    r, m, f = _samples(p, 10 * ft)  # 12.19 samples
+    assert f > 0
+    g = p.elevation.copy()
+    measure = _resting_measure(r, m, 1e-9)
+    measure(g)
+    for j in (200, 57, 313):
+        g[j] -= 5e-3
+        _, _, at, _ = measure(g)
+        _, worst, _, support = _resting(g, r, m)
+        dips = np.flatnonzero(worst > 1e-9)
+        np.testing.assert_array_equal(at.tocsr().indices.reshape(-1, 2), support[dips])

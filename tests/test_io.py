@@ -115,6 +115,31 @@ def test_read_erd_errors_name_file_and_line(tmp_path, mutate, line):
         assert f"line {line}:" in msg
 
 
+
+@pytest.mark.parametrize("row, message", [
+    ("-2.0,,1.5", "field 2 is empty: '-2.0,,1.5'"),
+    (",-2.0,1.5", "field 1 is empty: ',-2.0,1.5'"),
+    ("-2.0, ,1.5", "field 2 is empty: '-2.0, ,1.5'"),
+    ("-2.0,1.5,,", "field 3 is empty: '-2.0,1.5,,'"),
+])
+def test_read_erd_empty_comma_field_is_an_error(tmp_path, row, message):
+    # "-2.0,,1.5" in the 2-channel file was read as left -2.0, right 1.5: the empty field (a
+    # value left out) vanished. Line 11 is the third data row of ERD_TEXT.
+    path = tmp_path / "gap.erd"
+    path.write_text(ERD_TEXT.replace("-2.0 1.5", row))
+    with pytest.raises(ValueError, match=re.escape(f"{path}, line 11: {message}")):
+        read_erd(path)
+
+
+@pytest.mark.parametrize("row", ["-2.0,1.5", "-2.0, 1.5", " -2.0 ,1.5 ,"])
+def test_read_erd_comma_rows(tmp_path, row):
+    # commas separate ERD values as white space does, and one ending a row closes its last
+    # field: the values of ERD_TEXT's third row, -2.0 mm and 1.5 in
+    path = tmp_path / "commas.erd"
+    path.write_text(ERD_TEXT.replace("-2.0 1.5", row))
+    left, right = read_erd(path)
+    assert left.elevation[2] == -2e-3 and right.elevation[2] == 1.5 * inch
+
 def test_read_erd_missing_units_needs_override(tmp_path):
     path = tmp_path / "nounits.erd"
     path.write_text(ERD_TEXT.replace("UNITSNAMmm      in      \n", ""))
@@ -165,6 +190,19 @@ def test_csv_errors_name_file_and_line(tmp_path, text, line):
     with pytest.raises(ValueError, match=re.escape(f"{path}, line {line}:")):
         read_profile_csv(path)
 
+
+
+@pytest.mark.parametrize("text, message", [
+    ("0,0\n1,\n2,0\n", "line 2: field 2 is empty: '1,'"),
+    ("0,0\n,1\n2,0\n", "line 2: field 1 is empty: ',1'"),
+])
+def test_csv_empty_field_names_it(tmp_path, text, message):
+    # the ERD reader's wording for a value left out (was "expected 2 numbers, found 1: '1'",
+    # quoting a row that is not in the file)
+    path = tmp_path / "gap.csv"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=re.escape(f"{path}, {message}")):
+        read_profile_csv(path)
 
 def test_csv_too_short(tmp_path):
     path = tmp_path / "short.csv"

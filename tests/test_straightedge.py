@@ -68,6 +68,41 @@ def test_parabola_and_line(kind):
     assert np.nanmax(np.abs(vb.straightedge_deviation(line, 3.03, kind))) < 1e-14
 
 
+
+def test_resting_fractional_length_cosine_closed_form():
+    # Module docstring: a sinusoid's largest deviation is A (1 - cos(pi L / lambda)) =
+    # 10.2513 mm for a 10 ft edge on lambda = 6 m, A = 10 mm, here at L / dx = 12.192; the
+    # trough is put 1.524 m (L / 2) after a sample, so the edge centred on it starts on one.
+    # The samples then miss the closed form by two first-order-hold errors, both making the
+    # gap smaller: the trough is 0.024 m from the nearest sample (A k^2 0.024^2 / 2 = 3.2e-6
+    # m, k = 2 pi / lambda), and the far end is read on the chord between the samples 1.476
+    # and 1.726 m past the trough, where the profile is concave (f (1 - f) dx^2 / 2 max|z''|
+    # = 1.25e-5 m, f = 0.192, about half of it at the trough): within 1e-5 m. An edge cut to
+    # 12 samples (the old reading) gives A (1 - cos(pi 3 / 6)) = 10.000 mm, 25 times further.
+    dx, wavelength, length = 0.25, 6.0, 10 * ft
+    x = np.arange(0.0, 30.0 + dx / 2, dx)
+    trough = 12.0 + length / 2
+    p = Profile(-A * np.cos(2 * np.pi * (x - trough) / wavelength), dx=dx)
+    expected = A * (1 - np.cos(np.pi * length / wavelength))
+    got = vb.straightedge_deviation(p, length, "resting").max()
+    assert expected - 1e-5 < got <= expected
+
+
+def test_resting_fractional_length_parabola_by_hand():
+    # L = 3.03 m at dx = 0.05 m: r = L / dx = 60.6, f = 0.6. Every edge on the convex parabola
+    # z = k x^2 / 2 rests on its two ends; its far end lies on the first-order hold, which is
+    # k/2 f (1 - f) dx^2 above the parabola. The gap at sample j of an edge is then
+    # k/2 dx^2 (j (r - j) + f (1 - f) j / r), largest at j = 30:
+    # k/2 dx^2 (30 * 30.6 + 0.24 * 30 / 60.6) = 1.25e-6 * 918.118812 m, the same for every
+    # edge; the sliding chords (from a sample to the same far end) measure the same gaps.
+    k = 1e-3
+    x = np.arange(0.0, 20.0 + DX / 2, DX)
+    p = Profile(k * x**2 / 2, dx=DX)
+    d = vb.straightedge_deviation(p, 3.03, "resting")
+    assert d.max() == pytest.approx(1.25e-6 * (918 + 0.24 * 30 / 60.6), rel=1e-9)
+    np.testing.assert_allclose(d, vb.straightedge_deviation(p, 3.03, "sliding"), rtol=0,
+                               atol=1e-15)
+
 def test_check_straightedge_locates_bumps():
     # 1/8 in over 10 ft on a flat profile with a 1/4 in bump 2 in wide at 20 ft and a 1/16 in one
     # (within tolerance) at 40 ft.

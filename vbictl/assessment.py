@@ -74,7 +74,7 @@ from .profiles import (
 from .profiles.grinding import DEFAULT_MACHINE, GrindingInfeasible, GrindingMachine
 from .remedies import grind_for_bridge, named_vehicles
 from .simulate import LiftOffWarning, batch_crossings
-from .units import ft, inch, mile, mph, parse_quantity, slinch
+from .units import DIMENSIONS, ft, inch, mile, mph, parse_quantity, slinch
 from .units import g as _g
 from .vehicles import GoldenCar, SprungMass, Vehicle
 
@@ -141,7 +141,17 @@ def builtin_vehicles() -> dict[str, Vehicle]:
 
 
 # --------------------------------------------------------------------------- vehicle tables
-_VEHICLE_COLUMNS = {"name", "type", "mass", "frequency", "stiffness", "damping_ratio", "damping"}
+#: The columns with units: their kind of quantity (a key of :data:`vbictl.units.DIMENSIONS`)
+#: and the SI unit a number without one is in.
+_COLUMN_DIMENSIONS = {"mass": ("mass", "kg"), "frequency": ("frequency", "Hz"),
+                      "stiffness": ("stiffness", "N/m")}
+#: The columns that take no unit, and what they hold instead.
+_NO_UNIT = {"name": "a label", "type": "a label",
+            "damping_ratio": "a fraction of critical damping",
+            # vbictl.units has no damping unit (N s/m, lbf s/in): lbf/in, whose SI factor is
+            # that of lbf s/in, is a stiffness, refused here rather than taken for one
+            "damping": "a coefficient in N s/m (vbictl.units has no damping unit)"}
+_VEHICLE_COLUMNS = {*_COLUMN_DIMENSIONS, *_NO_UNIT}
 
 
 def _header_field(text: str) -> tuple[str, str]:
@@ -153,14 +163,46 @@ def _header_field(text: str) -> tuple[str, str]:
     return text.lower(), ""
 
 
+def _header_units(path, line: int, header: list[str], fields: list[tuple[str, str]]) -> None:
+    """Refuse a repeated column and a header unit of the wrong kind, naming the column."""
+    names = [f for f, _ in fields]
+    for j, (name, unit) in enumerate(fields):
+        where = f"{path}, line {line}, column {j + 1} ({header[j].strip()!r})"
+        if name in names[:j]:
+            raise ValueError(f"{where}: column {name!r} is also column "
+                             f"{names.index(name) + 1}; give each column once")
+        if not unit:
+            continue
+        if name in _NO_UNIT:
+            raise ValueError(f"{where}: {name} takes no unit: {_NO_UNIT[name]}; got [{unit}]")
+        kind = _COLUMN_DIMENSIONS[name][0]
+        try:
+            # the command line's check of a unit option (vbictl straightedge --station-unit)
+            parse_quantity("1" + unit, dimension=kind)
+        except ValueError:
+            raise ValueError(f"{where}: [{unit}] is not a unit of {kind}; {kind} units: "
+                             f"{', '.join(DIMENSIONS[kind])}") from None
+
+
 def _cell(cells: dict, key: str, default=None) -> float:
-    """A table cell in SI: its own unit, else the column's, else SI."""
-    text, unit = cells.get(key, ("", ""))
+    """A table cell in SI: its own unit, else the column's, else SI; of the column's kind."""
+    text, unit, column = cells.get(key, ("", "", None))
+    name = key if column is None else f"{key} (column {column})"
     if text == "":
         if default is None:
-            raise ValueError(f"{key} is missing")
+            raise ValueError(f"{name} is missing")
         return default
-    return parse_quantity(text, name=key, default_unit=unit)
+    if key in _NO_UNIT:
+        try:
+            value = parse_quantity(text, name=name)
+            # parse_quantity reads a number with or without a unit; float() only without
+            float(text)
+        except ValueError:
+            raise ValueError(f"{name}: {text!r} is not a plain number; {key} takes no unit: "
+                             f"{_NO_UNIT[key]}") from None
+        return value
+    kind, si = _COLUMN_DIMENSIONS[key]
+    return parse_quantity(text, name=name, default_unit=unit or si, dimension=kind)
 
 
 def read_vehicles_csv(path) -> dict[str, Vehicle]:
@@ -172,7 +214,7 @@ def read_vehicles_csv(path) -> dict[str, Vehicle]:
         Label of the vehicle (unique).
     ``type`` (optional)
         ``sprung-mass`` (default) or ``golden-car`` (the IRI quarter car scaled
-        to ``mass`` as its sprung mass; no other column is used).
+        to ``mass`` as its sprung mass; its other cells must be empty).
     ``mass``
         Sprung mass.
     ``frequency`` or ``stiffness``
@@ -182,7 +224,10 @@ def read_vehicles_csv(path) -> dict[str, Vehicle]:
 
     Units: SI unless stated, either in the header in brackets (``mass [slinch]``,
     ``frequency [Hz]``, ``stiffness [lbf/in]``) or in a cell (``200slinch``);
-    a unit in a cell wins. Any unit of :func:`vbictl.units.parse_quantity`.
+    a unit in a cell wins. Any unit of :func:`vbictl.units.parse_quantity` of
+    the column's kind (:data:`vbictl.units.DIMENSIONS`: mass, frequency,
+    stiffness). ``damping_ratio`` and ``damping`` take no unit (``damping`` in
+    N s/m), nor do ``name`` and ``type``. Each column appears once.
 
     Parameters
     ----------
@@ -197,7 +242,8 @@ def read_vehicles_csv(path) -> dict[str, Vehicle]:
     Raises
     ------
     ValueError
-        Naming the file and line of a bad row or header.
+        Naming the file, line and column of a bad cell or header field, and the
+        kind of quantity a column takes.
 
     Examples
     --------
@@ -225,18 +271,24 @@ def read_vehicles_csv(path) -> dict[str, Vehicle]:
                          f"{sorted(_VEHICLE_COLUMNS)}")
     if "name" not in names or "mass" not in names:
         raise ValueError(f"{path}, line {line0}: columns 'name' and 'mass' are required")
+    _header_units(path, line0, header, fields)
     out: dict[str, Vehicle] = {}
     for line, row in rows[1:]:
         if len(row) != len(fields):
             raise ValueError(f"{path}, line {line}: {len(row)} fields, the header has "
                              f"{len(fields)}")
-        cells = {f: (c.strip(), u) for (f, u), c in zip(fields, row)}
+        cells = {f: (c.strip(), u, j + 1) for j, ((f, u), c) in enumerate(zip(fields, row))}
         name = cells["name"][0]
         if not name or name in out:
             raise ValueError(f"{path}, line {line}: name {name!r} is empty or repeated")
         kind = cells.get("type", ("", ""))[0].lower() or "sprung-mass"
         try:
             if kind == "golden-car":
+                # the quarter car's own parameters are fixed: a value given is not used
+                unused = [f for f in ("frequency", "stiffness", "damping_ratio", "damping")
+                          if cells.get(f, ("",))[0]]
+                if unused:
+                    raise ValueError(f"a golden-car row takes only mass, got {', '.join(unused)}")
                 out[name] = GoldenCar(_cell(cells, "mass"))
                 continue
             if kind != "sprung-mass":

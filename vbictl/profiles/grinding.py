@@ -58,6 +58,7 @@ from .roughness import iri_gradient
 from .straightedge import (
     KINDS,
     StraightedgeCheck,
+    _fraction,
     _operator,
     _resting,
     _samples,
@@ -632,10 +633,13 @@ def _resting_measure(r, m, limit):
         else:
             changed = np.flatnonzero(g != state["g"])
             if changed.size:
-                # windows [i, i + m] with i in [j - m, j] for a changed sample j
+                # windows [i, i + m] with i in [j - m, j] for a changed sample j, and
+                # i = j - m - 1 too where L/dx is not whole: that edge's far end lies
+                # between samples j - 1 and j (_resting)
+                reach = m + (_fraction(r, m) > 0)
                 n_win = state["worst"].size
                 marks = np.zeros(n_win + 1, dtype=int)
-                np.add.at(marks, np.maximum(changed - m, 0), 1)
+                np.add.at(marks, np.maximum(changed - reach, 0), 1)
                 np.add.at(marks, np.minimum(changed + 1, n_win), -1)
                 starts = np.flatnonzero(np.cumsum(marks)[:n_win] > 0)
                 _, w_, at_, sup_ = _resting(g, r, m, starts)

@@ -95,8 +95,25 @@ def _read_lines(path) -> list[str]:
             from None
 
 
-def _numbers(text: str, path, line: int, count: int | None = None) -> np.ndarray:
-    fields = text.replace(",", " ").split()
+def _erd_fields(text: str) -> list[str]:
+    """The fields of an ERD data row: numbers separated by white space or commas.
+
+    Two commas with nothing between them leave a value out: an empty field (``""``),
+    for :func:`_numbers` to refuse, not a separator to skip. One comma ending the row
+    only closes its last field (as on line 2).
+    """
+    pieces = text.split(",")
+    if len(pieces) > 1 and not pieces[-1].strip():
+        pieces.pop()
+    return [f for piece in pieces for f in (piece.split() or [""])]
+
+
+def _numbers(fields: list[str], text: str, path, line: int,
+             count: int | None = None) -> np.ndarray:
+    """The numbers of a data row's ``fields`` (``text``: the row, for the messages)."""
+    empty = next((k for k, f in enumerate(fields) if not f), None)
+    if empty is not None:
+        raise _FileError(path, line, f"field {empty + 1} is empty: {text.strip()[:60]!r}")
     if count is not None and len(fields) != count:
         raise _FileError(path, line, f"expected {count} numbers, found {len(fields)}: "
                                      f"{text.strip()[:60]!r}")
@@ -240,7 +257,7 @@ def read_erd(path: str | os.PathLike, *, elevation_unit: str | None = None,
                                            f"{len(rows)}")
     data = np.empty((nsamp, nchan))
     for row, k in enumerate(rows):
-        data[row] = _numbers(lines[k], path, k + 1, nchan)
+        data[row] = _numbers(_erd_fields(lines[k]), lines[k], path, k + 1, nchan)
 
     profiles = []
     for i in range(nchan):
@@ -395,7 +412,7 @@ def read_profile_csv(path: str | os.PathLike, distance_unit: str = "in", elevati
         if len(fields) != 2:
             raise _FileError(path, k, f"expected 2 fields (distance, elevation), found "
                                       f"{len(fields)}: {stripped[:60]!r}")
-        rows.append(_numbers(" ".join(fields), path, k, 2))
+        rows.append(_numbers(fields, stripped, path, k, 2))
         line_no.append(k)
     if len(rows) < 2:
         raise _FileError(path, None, f"needs at least 2 data rows, found {len(rows)}")

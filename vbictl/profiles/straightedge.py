@@ -22,7 +22,10 @@ dip -- and negative where it stands above the straightedge's line -- a bump):
     deviations; the overhangs beyond them are measured by the placements that
     span them, and an edge balanced on a single high point at its midpoint has
     no gap. ``d(x)`` is the largest such gap at ``x`` over all placements
-    (always >= 0). Defined everywhere.
+    (always >= 0). Defined everywhere. An edge is placed from a sample on; when
+    ``L`` is not a whole number of samples its far end lies between two, on the
+    profile there (as the sliding chord's end), and can be one of the points it
+    rests on.
 
 Stations between samples are interpolated linearly (the profile's first-order
 hold). For a sinusoid of amplitude ``A`` and wavelength ``lambda`` every
@@ -62,12 +65,17 @@ def _samples(profile: Profile, length) -> tuple[float, int, float]:
     length = check.positive("length", length)
     r = length / profile.dx
     m = int(np.floor(r + _EPS))
-    f = max(r - m, 0.0) if r - m > _EPS else 0.0
+    f = _fraction(r, m)
     if m < 2:
         raise ValueError(f"length must be at least 2 dx = {2 * profile.dx:g} m, got {length:g}")
     if m + (f > 0) > len(profile) - 1:
         raise ValueError(f"length {length:g} m is longer than the profile ({profile.length:g} m)")
     return r, m, f
+
+
+def _fraction(r: float, m: int) -> float:
+    """The fraction ``f`` of ``r = m + f`` samples; 0 when ``r`` is whole to rounding."""
+    return r - m if r - m > _EPS else 0.0
 
 
 def _linear_rows(rows, cols, vals, n_rows, n_cols):
@@ -92,6 +100,16 @@ def _rolling_operator(n: int, r: float):
     return centre, op, _linear_rows(rows[1:], cols[1:], [np.ones(k.size)] * 4, k.size, n)
 
 
+def _far_end(i, m: int, f: float, n: int):
+    """The profile ``r = m + f`` samples past each sample ``i`` (a straightedge's far end).
+
+    Returns the two samples and their weights of the first-order hold there,
+    ``e_i = (1 - f) z[i + m] + f z[i + m + 1]``; with ``f = 0`` the second sample
+    (weight 0) is kept inside the profile's ``n`` samples.
+    """
+    return (i + m, np.minimum(i + m + 1, n - 1)), (1 - f, f)
+
+
 def _sliding_operator(n: int, r: float, m: int, f: float):
     """Sparse ``S`` with ``S @ z`` = gap of sample ``i + s`` under the chord from ``i``
     (rows ordered by offset ``s`` then chord start ``i``), and the point of each row."""
@@ -101,10 +119,11 @@ def _sliding_operator(n: int, r: float, m: int, f: float):
     s = np.repeat(offsets, starts.size)
     t = s / r  # position along the chord
     k = np.arange(i.size)
-    # chord(s) = z_i + (e_i - z_i) t with e_i = (1 - f) z[i+m] + f z[i+m+1]
+    # chord(s) = z_i + (e_i - z_i) t with e_i the profile at the chord's far end
+    (e1, e2), (w1, w2) = _far_end(i, m, f, n)
     rows = [k, k, k, k]
-    cols = [i, i + m, np.minimum(i + m + 1, n - 1), i + s]
-    vals = [1 - t, t * (1 - f), t * f, -np.ones(k.size)]
+    cols = [i, e1, e2, i + s]
+    vals = [1 - t, t * w1, t * w2, -np.ones(k.size)]
     op = _linear_rows(rows, cols, vals, k.size, n)
     return i + s, op, _linear_rows(rows[:3], cols[:3], [np.ones(k.size)] * 3, k.size, n)
 
@@ -122,22 +141,30 @@ def _signed(high, low):
 
 
 def _resting(z: np.ndarray, r: float, m: int, starts=None):
-    """Largest gap under the resting straightedges (windows of ``m + 1`` samples).
+    """Largest gap under the resting straightedges, one placed from each sample on.
 
-    For the windows starting at ``starts`` (default all), returns each window's
-    largest gap and where it is, the two samples its edge rests on, and -- for all
-    windows only -- the per-sample largest gap (else ``None``).
+    The edge from sample ``i`` (its window) spans the samples ``i .. i + m`` and,
+    when ``r = L / dx`` is not whole, reaches its far end :func:`_far_end` between
+    ``i + m`` and ``i + m + 1``. For the windows starting at ``starts`` (default
+    all), returns each window's largest gap and where it is, the two samples its
+    edge rests on (for a far end, the sample beyond it: the one holding it up, the
+    sample before it then lying under the edge), and -- for all windows only -- the
+    per-sample largest gap (else ``None``).
     """
     n = z.size
+    f = _fraction(r, m)
     c = r / 2  # midpoint, in samples from the window start
+    # the points an edge can rest on, in samples from its start: its samples, then its
+    # far end when that lies between two (column m + 1 of a window, see below)
+    pos = np.append(np.arange(m + 1, dtype=float), [r] if f else [])
     left = np.arange(0, int(np.floor(c + _EPS)) + 1)
-    right = np.arange(int(np.ceil(c - _EPS)), m + 1)
-    p, q = left[:, None].astype(float), right[None, :].astype(float)
+    right = np.arange(int(np.ceil(c - _EPS)), pos.size)
+    p, q = pos[left][:, None], pos[right][None, :]
     same = q - p < _EPS
     span = np.where(same, 1.0, q - p)
     wl = np.where(same, 1.0, (q - c) / span)
     wr = np.where(same, 0.0, (c - p) / span)
-    windows = np.lib.stride_tricks.sliding_window_view(z, m + 1)
+    windows = np.lib.stride_tricks.sliding_window_view(z, m + 1 + (f > 0))
     every = starts is None
     starts = np.arange(windows.shape[0]) if every else np.asarray(starts, dtype=int)
     centre = round(c) if abs(c - round(c)) < _EPS else None
@@ -150,14 +177,18 @@ def _resting(z: np.ndarray, r: float, m: int, starts=None):
     for a in range(0, starts.size, chunk):
         at = starts[a:a + chunk]
         w = windows[a:a + chunk] if every else windows[at]
+        if f:
+            # the far end on the profile's first-order hold replaces the window's last sample
+            (e1, e2), (w1, w2) = _far_end(at, m, f, n)
+            w = np.concatenate([w[:, :m + 1], (w1 * z[e1] + w2 * z[e2])[:, None]], axis=1)
         rows = np.arange(at.size)
         hull = w[:, left, None] * wl + w[:, None, right] * wr  # chord value at the midpoint
         best = hull.reshape(at.size, -1).argmax(axis=1)
         ip, iq = np.unravel_index(best, hull.shape[1:])
-        pp, qq = left[ip].astype(float), right[iq].astype(float)
+        pp, qq = pos[left[ip]], pos[right[iq]]
         zp, zq = w[rows, left[ip]], w[rows, right[iq]]
         slope = np.where(qq > pp, (zq - zp) / np.where(qq > pp, qq - pp, 1.0), 0.0)
-        gaps = zp[:, None] + slope[:, None] * (offsets[None, :] - pp[:, None]) - w
+        gaps = zp[:, None] + slope[:, None] * (offsets[None, :] - pp[:, None]) - w[:, :m + 1]
         # only the span between the two supports counts; overhangs are other placements' spans
         between = (offsets[None, :] >= pp[:, None]) & (offsets[None, :] <= qq[:, None])
         if centre is not None:
