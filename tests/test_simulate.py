@@ -748,11 +748,13 @@ def test_batch_members_sharing_models_equal_each_alone():
     road = vb.iso8608_profile(40.0, 0.1, road_class="A", seed=4)
     bridges = [stiff, soft, stiff, soft]
     for start in ("equilibrium", "slope"):
-        together = vb.batch_crossings(bridges, car, road, 15.0, bridge_start=-5.0, dt=2e-3,
-                                      start=start)
-        for i, b in enumerate(bridges):
-            alone = vb.batch_crossings(b, car, road, 15.0, bridge_start=-5.0, dt=2e-3,
-                                       start=start)
+        with warnings.catch_warnings():  # "slope" on the span: a StartOnSpanWarning, known
+            warnings.simplefilter("ignore", vb.StartOnSpanWarning)
+            together = vb.batch_crossings(bridges, car, road, 15.0, bridge_start=-5.0,
+                                          dt=2e-3, start=start)
+            alone_each = [vb.batch_crossings(b, car, road, 15.0, bridge_start=-5.0, dt=2e-3,
+                                             start=start) for b in bridges]
+        for i, alone in enumerate(alone_each):
             np.testing.assert_allclose(together["final_state"][i], alone["final_state"][0],
                                        rtol=1e-12, atol=1e-15)
             assert together["daf"][i] == pytest.approx(alone["daf"][0], rel=1e-12)

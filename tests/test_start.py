@@ -50,8 +50,24 @@ def test_the_conventions(case):
         r = vb.crossing_response(bridge, truck, None, 0.01, bridge_start=-5.0, start=start,
                                  duration=1.0, output_points=[5.0])
         return np.max(np.abs(r.displacement + W * bridge.influence(5.0 + r.position, 5.0)))
-    assert crawl("equilibrium") <= 1e-4 * w_static  # measured 6.7e-5: the creep itself
-    assert crawl("rest") >= 0.5 * w_static
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the equilibrium start is what the warning advises
+        assert crawl("equilibrium") <= 1e-4 * w_static  # measured 6.7e-5: the creep itself
+    # from rest the undeflected bridge takes the load at once, a step load: said so
+    with pytest.warns(vb.StartOnSpanWarning, match=r"starts on the span \(an axle at s = 5 m "
+                      r"of .*bridge_start = -5 m\) with start='rest'"):
+        assert crawl("rest") >= 0.5 * w_static
+
+
+def test_a_span_behind_the_start_is_refused(case):
+    bridge, truck, _ = case
+    # the span [-L - 1, -1] m lies behind station 0, where the vehicle starts: it was a
+    # reshape error of numpy's
+    with pytest.raises(ValueError, match="lies behind the vehicle, which starts at station 0: "
+                       "there is nothing to cross"):
+        vb.crossing_response(bridge, truck, None, SPEED, bridge_start=-bridge.length - 1.0)
+    with pytest.raises(ValueError, match="nothing to cross"):
+        vb.batch_crossings(bridge, truck, None, SPEED, bridge_start=-bridge.length - 1.0)
 
 
 def test_states_given_as_arrays(case):

@@ -42,8 +42,9 @@ Frequency analysis (pure LTI)
     :func:`vehicle_force_response`.
 Simulation
     :func:`crossing_response` -> :class:`CrossingResponse`; :func:`batch_crossings` ->
-    :class:`BatchResult`; :class:`LiftOffWarning`, :func:`time_step_limit`,
-    :func:`default_time_step`, :func:`notes_euler_response`, :func:`start_state`.
+    :class:`BatchResult`; :class:`LiftOffWarning`, :class:`StartOnSpanWarning`,
+    :func:`time_step_limit`, :func:`default_time_step`, :func:`notes_euler_response`,
+    :func:`start_state`.
 Events and traffic
     :func:`decoupled_response` -> :class:`DecoupledResponse`, :func:`moving_load_response`
     -> :class:`MovingLoadResponse`, :func:`event_sequence` -> :class:`SequenceResponse`,
@@ -92,8 +93,8 @@ _PUBLIC = {
         "frozen_system", "iri_gain", "response_psd", "rms_contact_force",
         "spatial_frequency_response", "stopband_table", "vehicle_force_response"),
     "vbictl.simulate": ("crossing_response", "batch_crossings", "CrossingResponse",
-                        "BatchResult", "LiftOffWarning", "time_step_limit", "default_time_step",
-                        "notes_euler_response", "start_state"),
+                        "BatchResult", "LiftOffWarning", "StartOnSpanWarning", "time_step_limit",
+                        "default_time_step", "notes_euler_response", "start_state"),
     "vbictl.events": ("decoupled_response", "DecoupledResponse", "moving_load_response",
                       "MovingLoadResponse", "event_sequence", "platoon_response",
                       "SequenceResponse", "random_traffic", "Traffic"),

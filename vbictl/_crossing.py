@@ -362,7 +362,13 @@ def travel_end(bridge, vehicle, speed, bridge_start, duration, until, profile):
         check.choice("until", until, ("exit", "profile_end"))
         off, rho = axle_layout(vehicle)
         if until == "exit":
-            return float(np.max((bridge_start + bridge.length + off) / rho))
+            end = float(np.max((bridge_start + bridge.length + off) / rho))
+            if end <= 0:
+                raise ValueError(
+                    f"the span, stations {bridge_start:g} to {bridge_start + bridge.length:g} "
+                    "m, lies behind the vehicle, which starts at station 0: there is nothing "
+                    f"to cross (bridge_start must be > {-bridge.length:g} m)")
+            return end
         if profile is None:
             raise ValueError("until='profile_end' needs a profile")
         return float(np.min((profile.end + off) / rho))

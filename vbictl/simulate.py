@@ -77,8 +77,8 @@ if TYPE_CHECKING:
     RoadProfile = None | Profile | tuple[ArrayLike, ArrayLike]
 
 __all__ = ["crossing_response", "batch_crossings", "CrossingResponse", "BatchResult",
-           "LiftOffWarning", "time_step_limit", "default_time_step", "static_reference",
-           "notes_euler_response", "start_state", "START_CONVENTIONS"]
+           "LiftOffWarning", "StartOnSpanWarning", "time_step_limit", "default_time_step",
+           "static_reference", "notes_euler_response", "start_state", "START_CONVENTIONS"]
 
 #: Steps per period of the highest coupled frequency: the default resolution
 #: and the coarsest accepted (RK4 phase error per step ~ (w dt)^5 / 120).
@@ -102,6 +102,31 @@ class LiftOffWarning(UserWarning):
     :func:`vbictl.decoupled_response`, :func:`vbictl.calibrate`) sums them up
     in one warning.
     """
+
+
+class StartOnSpanWarning(UserWarning):
+    """The vehicle starts on the span (``bridge_start < 0``) with the bridge at rest.
+
+    With ``start="slope"`` or ``"rest"`` the bridge starts undeflected, so it takes the
+    axle loads all at once at ``t = 0``: a step load, which about doubles a crawl's DAF.
+    ``start="equilibrium"`` starts the bridge from the vehicle's static deflection.
+    """
+
+
+def _warn_start_on_span(contact: StartContact, bridge, bridge_start, start, stacklevel):
+    """A :class:`StartOnSpanWarning` where an axle starts on the span with the bridge at
+    rest (a named start other than ``"equilibrium"``, no bridge state given)."""
+    if not (isinstance(start, str) and start != "equilibrium"):
+        return
+    s = -contact.axles[0] - bridge_start  # each axle's span coordinate at the start
+    on = s[(s > 0) & (s < bridge.length)]
+    if on.size:
+        warnings.warn(
+            f"the vehicle starts on the span (an axle at s = {on.max():.4g} m of "
+            f"{bridge.length:.4g} m; bridge_start = {bridge_start:g} m) with start={start!r}: "
+            "the bridge starts undeflected and takes the axle loads at once, a step load; "
+            "start='equilibrium' starts it from the static deflection",
+            StartOnSpanWarning, stacklevel=stacklevel + 1)
 
 
 class _LiftOffLog:
@@ -872,6 +897,9 @@ def crossing_response(bridge: Bridge, vehicle: Vehicle, profile: RoadProfile = N
                                               speed * dt, output_points)
     y0 = start_vector(bridge, vehicle, profile, speed, bridge_start, initial_state,
                       check_start(start))
+    if initial_state is None:
+        _warn_start_on_span(StartContact.of(bridge, vehicle, bridge_start), bridge,
+                            bridge_start, start, stacklevel=2)
     labels = signal_labels(bridge, vehicle, pts)
     r_nodes, g_nodes = profile_tables(profile, np.concatenate([xs[0], xs[2][-1:]]), axles)
     inputs = np.concatenate([r_nodes, speed * g_nodes], axis=1).T
@@ -1091,6 +1119,8 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     _check_point(point, pts.size)
     # the start is shared geometry: the shapes once, the road once per distinct profile
     contact = StartContact.of(ref_b, ref_v, bridge_start)
+    if initial_states is None:
+        _warn_start_on_span(contact, ref_b, bridge_start, start, stacklevel=2)
     r0, g0 = member_tables(distinct, np.array([0.0]), contact.axles)  # (1, members, na)
     road0 = {id(p): i for i, p in enumerate(distinct)}
     if initial_states is None:
