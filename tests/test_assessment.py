@@ -263,6 +263,10 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
      "--frequency must be > 0"),
     (["--example", "--target", "fast"], "--target"),
     (["--example", "--wheelbase=-3ft"], "wheelbase"),
+    # the options' names, not the models' parameters (damping_ratio[0], n_modes)
+    (["--example", "--damping", "1.5"], "--damping must be a damping ratio in [0, 1), got 1.5"),
+    (["--example", "--span", "140ft", "--frequency", "3Hz", "--mass", "2000slinch",
+      "--modes", "0"], "--modes must be >= 1, got 0"),
 ])
 def test_bad_input_exits_2_with_one_line(argv, words, tmp_path, capsys):
     rc, _, err = _run(["assess", *argv, "--out", str(tmp_path)], capsys)

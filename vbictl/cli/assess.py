@@ -202,6 +202,11 @@ def _bridge(args):
     from .. import bridges, examples
     from ..bridges import SimplySupportedBeam
 
+    # the options named here: the models name their own parameters (damping_ratio[0])
+    if not 0.0 <= args.damping < 1.0:
+        raise ValueError(f"--damping must be a damping ratio in [0, 1), got {args.damping:g}")
+    if args.modes is not None and args.modes < 1:
+        raise ValueError(f"--modes must be >= 1, got {args.modes}")
     given = [args.span, args.EI, args.mass, args.mass_per_length, args.frequency,
              args.midspan_stiffness, args.modes]
     if args.example and all(g is None for g in given):

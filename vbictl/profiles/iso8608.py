@@ -189,6 +189,9 @@ def _rng(seed) -> np.random.Generator:
     if isinstance(seed, np.random.Generator):
         return seed
     if seed is None or (isinstance(seed, numbers.Integral) and not isinstance(seed, bool)):
+        if seed is not None and seed < 0:  # numpy's refusal names no parameter
+            raise ValueError(f"seed must be None, an int >= 0 or a numpy.random.Generator, "
+                             f"got {seed!r}")
         return np.random.default_rng(seed)
     if isinstance(seed, np.random.SeedSequence):
         return np.random.default_rng(seed)
