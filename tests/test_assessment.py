@@ -265,6 +265,9 @@ def test_i76_span3_profile_of_the_span_only(shared_data, tmp_path, capsys):
     (["--example", "--wheelbase=-3ft"], "wheelbase"),
     # the options' names, not the models' parameters (damping_ratio[0], n_modes)
     (["--example", "--damping", "1.5"], "--damping must be a damping ratio in [0, 1), got 1.5"),
+    # named as the options, in the user's words (speeds must be > 0 m/s ... [20.1168, -2.2352])
+    (["--example", "--speeds", "45mph,-5mph"], "--speeds must be > 0, got '-5mph'"),
+    (["--example", "--speeds", "-5mph:50mph:5mph"], "--speeds must be > 0, got '-5mph'"),
     (["--example", "--span", "140ft", "--frequency", "3Hz", "--mass", "2000slinch",
       "--modes", "0"], "--modes must be >= 1, got 0"),
 ])

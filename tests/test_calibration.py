@@ -189,6 +189,21 @@ def test_a_factor_on_its_bound_warns(setup):
     assert len(fit.warnings) == 1
 
 
+def test_a_reference_beyond_the_crossing_warns(setup):
+    # An FE history that runs on after the exit (free vibration) is compared over the
+    # crossing only: the rest had been left out without a word. Here the tail is wrong on
+    # purpose (0.05 m): the fit is still exact over the crossing, and says what it left out.
+    beam, truck, road = setup
+    ref = vb.crossing_response(scale_bridge(beam, 1.12), truck, road, SPEED, bridge_start=5.0)
+    T = ref.time[-1]
+    t = np.linspace(0.0, 4 * T, 2001)  # 3/4 of the samples after the exit
+    w = np.where(t <= T, np.interp(t, ref.time, np.asarray(ref.displacement)), 0.05)
+    with pytest.warns(CalibrationWarning, match=r"reference 0: 1500 of 2001 samples \(75 %\) "
+                      r"lie outside the simulated crossing .* until="):
+        fit = calibrate(beam, truck, road, SPEED, (t, w), bridge_start=5.0)
+    assert fit.factors["stiffness_factor"] == pytest.approx(1.12, abs=1e-3)
+
+
 @pytest.mark.filterwarnings("ignore::vbictl.simulate.LiftOffWarning")  # on the class C road
 def test_the_140ft_amplification_case(shared_data):
     # The notes' 140 ft FE bridge as a line model ("mode" calibration of K_mid = 222278 lb/in,

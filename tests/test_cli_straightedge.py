@@ -75,6 +75,7 @@ def test_erd_tracks_round_trip(tmp_path, capsys):
     (["--tolerance", "0.125"], "--tolerance: '0.125' has no unit"),
     (["--grind", "optimal", "--pass-depth", "0.25"], "--pass-depth: '0.25' has no unit"),
     (["--station-unit", "Hz"], "--station-unit: '1Hz' is not a length"),
+    (["--grind", "optimal", "--max-depth=-1in"], "--max-depth must be > 0, got '-1in'"),
 ])
 def test_bad_input_exit_2(bumpy_csv, capsys, argv, message):
     assert main(["straightedge", str(bumpy_csv), *argv]) == 2

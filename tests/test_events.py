@@ -287,6 +287,12 @@ def test_random_traffic_is_seeded_and_poisson():
     assert np.all(np.diff(t3.arrival_times) >= 1.5) and t3.arrival_times[-1] <= 30.0
     t4 = random_traffic([truck()], speed=V, headways=[1.0, 2.0])
     assert t4.arrival_times.tolist() == [0.0, 1.0, 3.0]
+    # count, duration and min_headway shape drawn arrivals: with headways they were ignored
+    # (count=10 gave 3 vehicles)
+    for extra in ({"count": 10}, {"duration": 0.5}, {"min_headway": 5.0}):
+        with pytest.raises(ValueError, match=f"{next(iter(extra))} go with arrival_rate, not "
+                           "with headways"):
+            random_traffic([truck()], speed=V, headways=[1.0, 2.0], **extra)
     # and it runs: a small stream over the bridge
     small = random_traffic([truck(), vb.MovingForce(5e4)], speed=V, headways=[0.8, 0.5], seed=1)
     resp = vb.crossing_response(bridge(), small.group, speed=V)
@@ -321,6 +327,11 @@ def test_random_traffic_is_seeded_and_poisson():
      "strictly increasing"),
     (lambda: moving_load_response(bridge(), [0.0, 1.0], [1.0, 1.0], V, substeps=0), ValueError,
      "substeps must be an integer >= 1"),
+    # a [0, 2] s grid read the load's response as 3e-19 m (it sampled it off the span);
+    # 1 / (8 x 4 Hz), a crossing's coarsest dt
+    (lambda: moving_load_response(bridge(), [0.0, 2.0], [1e5, 1e5], V), ValueError,
+     r"time steps up to 2 s are too coarse for the bridge's highest frequency 4 Hz: they "
+     r"must be <= 0\.03125 s \(8 a period\)"),
     (lambda: random_traffic([truck()], speed=V), ValueError, "exactly one of arrival_rate"),
     (lambda: random_traffic([truck()], speed=V, arrival_rate=1.0), ValueError,
      "exactly one of count and duration"),

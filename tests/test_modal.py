@@ -316,6 +316,15 @@ def test_a_minimal_hand_written_table(tmp_path):
     ("kind,path,station_m,mode_1\nfrequency_hz,,,2\nshape,a,0,0\nshape,a,1,1\nshape,b,0,0\n"
      "shape,b,2,1\n", "line 5: shape rows of path 'b' have other stations"),
     ("kind,station_m,mode_1\nfrequency_hz,,-2\nshape,0,0\nshape,1,1\n", "frequencies"),
+    # both modes had read the last 'mode_1' column (frequencies [9, 9] for 4 and 9 Hz)
+    ("kind,station_m,mode_1,mode_1\nfrequency_hz,,4,9\nshape,0,0,0\nshape,1,1,2\n",
+     r"line 1: column 'mode_1' appears twice \(columns 3 and 4\)"),
+    # static rows of a path with no shape rows had been dropped
+    ("kind,path,point,station_m,static_m_per_N,mode_1\nfrequency_hz,,,,,4\n"
+     "shape,a,,0,,0\nshape,a,,1,,1\nresponse,,mid,1,,1\nstatic,a,mid,0,0,\n"
+     "static,a,mid,1,1e-6,\nstatic,b,mid,0,0,\nstatic,b,mid,1,1e-6,\n",
+     r"line 8: static rows of 'mid' on path 'b', which has no shape rows; the paths are "
+     r"\['a'\]"),
 ])
 def test_table_errors_name_the_file_and_line(tmp_path, text, match):
     f = tmp_path / "bad.csv"

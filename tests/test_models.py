@@ -39,6 +39,13 @@ def test_parse_quantity_rejects(text):
         vb.units.parse_quantity(text, name="length")
 
 
+def test_parse_quantity_refuses_values_beyond_the_float_range():
+    # '1e999ft' was inf, reported later as the model's "wheelbase must be finite"
+    for text in ("1e999ft", "1e308mi"):
+        with pytest.raises(ValueError, match=f"--wheelbase: '{text}' is beyond the float range"):
+            vb.units.parse_quantity(text, name="--wheelbase")
+
+
 # -- the study notes' parameter sets -----------------------------------------------------------
 
 

@@ -331,8 +331,10 @@ def calibrate(bridge: Bridge, vehicle: Vehicle | None = None, profile: Profile |
     Warns
     -----
     CalibrationWarning
-        A fitted factor on a bound of its range, or a factor the references
-        hardly determine (``sensitivity < min_sensitivity``).
+        A fitted factor on a bound of its range, a factor the references
+        hardly determine (``sensitivity < min_sensitivity``), or a reference time
+        history reaching outside the simulated crossing (its samples there are not
+        compared).
 
     Notes
     -----
@@ -553,6 +555,17 @@ def calibrate(bridge: Bridge, vehicle: Vehicle | None = None, profile: Profile |
                 "references (profiles, vehicles, speeds) or a time history"
                 + (", or fixed_static=True" if all_cases[train[0]].target_daf is not None
                    and isinstance(static, str) and not fixed_static else ""))
+    for k, c in enumerate(all_cases):
+        if c.target_daf is not None:
+            continue
+        t = run(u, k).time
+        outside = int(np.sum((c.t_ref < t[0] - 1e-12) | (c.t_ref > t[-1] + 1e-12)))
+        if outside:  # compared only over the crossing: the rest was left out, silently
+            messages.append(
+                f"reference {k}: {outside} of {c.t_ref.size} samples "
+                f"({100 * outside / c.t_ref.size:.3g} %) lie outside the simulated crossing "
+                f"(t = {t[0]:.4g} to {t[-1]:.4g} s) and were not compared; run the crossing "
+                "further with until= (a station in m, or 'profile_end'), or trim the reference")
     for text in messages:
         warnings.warn(text, CalibrationWarning, stacklevel=2)
     order = train + held

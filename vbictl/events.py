@@ -30,7 +30,13 @@ from . import _validation as check
 from ._crossing import check_models
 from .bridges import Bridge
 from .metrics import _sensed_peak, _window_mask
-from .simulate import CrossingResponse, _LiftOffLog, crossing_response, default_time_step
+from .simulate import (
+    STEPS_PER_PERIOD_MIN,
+    CrossingResponse,
+    _LiftOffLog,
+    crossing_response,
+    default_time_step,
+)
 from .vehicles import Vehicle, VehicleGroup, _vehicle_list
 
 if TYPE_CHECKING:
@@ -159,6 +165,12 @@ def moving_load_response(bridge: Bridge, time: ArrayLike, forces: ArrayLike, spe
     -------
     MovingLoadResponse
 
+    Raises
+    ------
+    ValueError
+        For ``time`` steps coarser than 1/8 of the period of the bridge's highest
+        mode (a crossing's coarsest ``dt``): the response is read at those times.
+
     Notes
     -----
     Accuracy: on each sub-step the modal force is taken linear between its
@@ -193,6 +205,17 @@ def moving_load_response(bridge: Bridge, time: ArrayLike, forces: ArrayLike, spe
                                                        offsets.size)
     bridge_start = check.real("bridge_start", bridge_start)
     m = check.positive_int("substeps", substeps)
+    # The response is read at the given times, and the force sampled there: a grid coarser
+    # than a crossing's coarsest dt (8 steps a period of the highest mode) misses the peaks
+    # (6 % low at 5 steps a period) or the whole load (a [0, 2] s grid read 3e-19 m)
+    fmax = float(np.max(bridge.frequencies))
+    gap = float(np.max(np.diff(t)))
+    if gap * fmax * STEPS_PER_PERIOD_MIN > 1 + 1e-9:
+        raise ValueError(
+            f"time steps up to {gap:.6g} s are too coarse for the bridge's highest frequency "
+            f"{fmax:.4g} Hz: they must be <= {1 / (STEPS_PER_PERIOD_MIN * fmax):.6g} s "
+            f"({STEPS_PER_PERIOD_MIN} a period), as a crossing's dt; sample the forces more "
+            "finely, or use fewer modes")
     n = bridge.n_modes
     y = np.zeros(2 * n) if initial_state is None else check.finite_array(
         "initial_state", initial_state, ndim=1)
@@ -801,6 +824,11 @@ def random_traffic(vehicles: Sequence[Vehicle] | pd.DataFrame, *, speed: float,
     if (arrival_rate is None) == (headways is None):
         raise ValueError("give exactly one of arrival_rate (1/s) and headways (s)")
     if headways is not None:
+        given = [name for name, v in (("count", count), ("duration", duration),
+                                      ("min_headway", min_headway)) if v not in (None, 0.0)]
+        if given:  # they shape drawn arrivals: with headways they had been ignored
+            raise ValueError(f"{', '.join(given)} go with arrival_rate, not with headways "
+                             "(the headways give every arrival)")
         gaps = check.finite_array("headways", headways, ndim=1)
         if np.any(gaps <= 0):
             raise ValueError("headways must all be > 0 s")

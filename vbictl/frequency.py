@@ -1146,10 +1146,10 @@ def _tracked_pairs(rows) -> np.ndarray:
     the columns' last values by least total distance (the Hungarian assignment of
     :func:`scipy.optimize.linear_sum_assignment`); poles left over, more than there are
     columns (a pair overdamped at the positions before), start columns of their own, and a
-    column no pole is assigned to is NaN there (its pair overdamped). Ranking the pairs at each position
-    instead renumbered them where one pair was overdamped: the bridge's frequency then
-    moved from column 1 to column 0. The columns are in ascending frequency where they
-    first appear.
+    column no pole is assigned to is NaN there (its pair overdamped). Ranking the pairs
+    at each position instead renumbered them where one pair was overdamped: the bridge's
+    frequency then moved from column 1 to column 0. The columns are in ascending frequency
+    where they first appear.
     """
     from scipy.optimize import linear_sum_assignment
 

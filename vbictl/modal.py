@@ -851,7 +851,11 @@ def _read_csv(file: Path) -> dict:
         raise ValueError(f"{file}: no header row (expected columns kind, station_m, mode_1...)")
     head_line, header = rows[0]
     header = [h.strip() for h in header]
-    col = {h: i for i, h in enumerate(header)}
+    col = {}
+    for i, h in enumerate(header):
+        if h in col:  # the dict kept the last: two modes read one column, silently
+            fail(head_line, f"column {h!r} appears twice (columns {col[h] + 1} and {i + 1})")
+        col[h] = i
     for need in ("kind", "station_m"):
         if need not in col:
             fail(head_line, f"missing column {need!r}; the header is {header}")
@@ -939,6 +943,11 @@ def _read_csv(file: Path) -> dict:
             out.append(vals)
     static_arr = {}
     for key, by_path in static.items():
+        unknown = [p for p in by_path if p not in path_order]
+        if unknown:  # a path with static rows only: they were dropped
+            entries = by_path[unknown[0]]
+            fail(entries[0][2], f"static rows of {key!r} on path {unknown[0]!r}, which has no "
+                 f"shape rows; the paths are {path_order}")
         rows_ = []
         for pname in path_order:
             if pname not in by_path:

@@ -174,4 +174,7 @@ def parse_quantity(text: str, *, name: str = "value", default_unit: str = "",
     if dimension is not None and unit not in DIMENSIONS[dimension]:
         raise ValueError(f"{name}: {text.strip()!r} is not a {dimension}; {dimension} units: "
                          f"{', '.join(DIMENSIONS[dimension])}")
-    return value * _UNIT_NAMES[unit]
+    si = value * _UNIT_NAMES[unit]
+    if not np.isfinite(si):  # '1e999ft' is inf: refused here, in the user's words
+        raise ValueError(f"{name}: {str(text).strip()!r} is beyond the float range")
+    return si

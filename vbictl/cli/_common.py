@@ -134,9 +134,11 @@ def machine_from_args(args):
     """The :class:`vbictl.GrindingMachine` of :func:`add_machine_arguments`' options."""
     from ..profiles.grinding import GrindingMachine
 
-    return GrindingMachine(wheelbase=quantity(args.wheelbase, "--wheelbase", "length"),
-                           depth_per_pass=quantity(args.pass_depth, "--pass-depth", "length"),
-                           max_depth=quantity(args.max_depth, "--max-depth", "length"))
+    # named as the options (the machine names its parameters, in m)
+    return GrindingMachine(
+        wheelbase=quantity(args.wheelbase, "--wheelbase", "length", positive=True),
+        depth_per_pass=quantity(args.pass_depth, "--pass-depth", "length", positive=True),
+        max_depth=quantity(args.max_depth, "--max-depth", "length", positive=True))
 
 
 def out_folder(text: str) -> str:

@@ -162,7 +162,7 @@ def parse_speeds(text: str) -> np.ndarray:
         parts = text.split(":")
         if len(parts) != 3:
             raise ValueError(f"--speeds: expected START:STOP:STEP, got {text!r}")
-        lo, hi, step = (quantity(t, "--speeds", "speed") for t in parts)
+        lo, hi, step = (quantity(t, "--speeds", "speed", positive=True) for t in parts)
         if step <= 0 or hi < lo:
             raise ValueError(f"--speeds: need STOP >= START and STEP > 0, got {text!r}")
         count = np.floor((hi - lo) / step + 1e-9) + 1
@@ -170,7 +170,8 @@ def parse_speeds(text: str) -> np.ndarray:
             raise ValueError(f"--speeds: {text!r} makes {count:.3g} speeds; at most "
                              f"{MAX_SPEEDS} are allowed (a larger STEP?)")
         return lo + step * np.arange(int(count))
-    return np.array([quantity(t, "--speeds", "speed") for t in text.split(",") if t.strip()])
+    return np.array([quantity(t, "--speeds", "speed", positive=True) for t in text.split(",")
+                     if t.strip()])
 
 
 def _profiles(args) -> list:
