@@ -168,6 +168,11 @@ def test_example_end_to_end(tmp_path, capsys):
     stretch = road.slice(0.0, 240 * ft)
     g = vb.grind(stretch, 10 * ft, inch / 8, method="optimal")
     rem = {r["name"]: r for r in track["remedies"]}
+    # the remedies' IRIs are the stretch's, which the summary names (the track's is the
+    # whole profile's: 293 against 299 in/mi in the text report, unlabelled before)
+    assert track["remedy_stretch"] == pytest.approx([stretch.start, stretch.end], abs=1e-12)
+    assert _rel(rem["grind 1/8 in / 10 ft"]["iri_m_per_km"], vb.iri(g.profile).value,
+                rtol=1e-12)
     assert rem["grind 1/8 in / 10 ft"]["passes"] == vb.DEFAULT_MACHINE.passes(g.max_depth)
     assert _rel(rem["grind 1/8 in / 10 ft"]["volume"], g.volume, rtol=1e-9)
     assert _rel(rem["grind 1/8 in / 10 ft"]["max_depth"], g.max_depth, rtol=1e-9)

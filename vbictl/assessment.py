@@ -490,7 +490,9 @@ class Assessment:
         and ``worst_im`` (over vehicles and speeds, re-simulated on the treated
         stretch), ``meets_target``, ``meets_specs`` (every straightedge
         specification), ``meets <spec>`` per specification, ``volume`` (m^3/m),
-        ``max_depth`` (m), ``passes``, ``iri`` (m/km) and ``recommendable``.
+        ``max_depth`` (m), ``passes``, ``iri`` (m/km: of the stretch the vehicle
+        crosses, where the remedies apply -- not the whole profile's, the track's
+        :attr:`~TrackAssessment.iri`) and ``recommendable``.
         Within a track, recommendable remedies are ranked by: the worst DAF under
         the target first, then every specification met, then the least
         material, then the shallowest cut.
@@ -708,16 +710,21 @@ class Assessment:
         if any(t.remedies for t in self.tracks):
             table = self.remedy_table()
             out += ["", (f"{'rank':<5}{'remedy':<40}{'worst DAF':>10}{'specs':>6}{'ft^3/ft':>9}"
-                         f"{'max cut in':>11}{'passes':>7}{'IRI in/mi':>10}")]
+                         f"{'max cut in':>11}{'passes':>7}{'stretch IRI':>12}")]
             for _, r in table.iterrows():
                 label = r["remedy"] if len(self.tracks) == 1 else f"{r['track']}: {r['remedy']}"
                 rank = "-" if _isna(r["rank"]) else str(int(r["rank"]))
                 passes = "" if _isna(r["passes"]) else str(int(r["passes"]))
                 out.append(f"{rank:<5}{label:<40}{r['worst_daf']:>10.3f}"
                            f"{'yes' if r['meets_specs'] else 'no':>6}{r['volume'] / ft**2:>9.3g}"
-                           f"{r['max_depth'] / inch:>11.3f}{passes:>7}{r['iri'] * 63.36:>10.0f}")
+                           f"{r['max_depth'] / inch:>11.3f}{passes:>7}{r['iri'] * 63.36:>12.0f}")
             out.append(f"(rank: DAF under {self.target:.2f} first, then every specification met, "
                        "then the least material; - = a diagnostic, not a remedy)")
+            stretches = "; ".join(
+                ("" if len(self.tracks) == 1 else f"{t.name} ")
+                + f"{t.stretch.start / ft:.0f} to {t.stretch.end / ft:.0f} ft" for t in self.tracks)
+            out.append(f"(stretch IRI: in/mi over the stretch the vehicle crosses, {stretches}, "
+                       "where the remedies apply; the track's IRI above is its whole profile's)")
         out += [""] + [f"warning: {w}" for w in self.warnings]
         out += [f"- {line}" for line in self.conclusion()]
         return "\n".join(out).replace("\n\n\n", "\n\n")
@@ -793,6 +800,8 @@ def _track_dict(t: TrackAssessment) -> dict:
         "vehicle_start_station": t.vehicle_start,
         "bridge_station": t.bridge_station,
         "crossing_end": t.crossing_end,
+        # the remedies' iri_m_per_km are over this stretch, the track's over its profile
+        "remedy_stretch": [t.stretch.start, t.stretch.end],
         "iri_m_per_km": t.iri.value,
         "iri_counted_range": [t.iri.start, t.iri.end],
         "iri_segments": _records(t.iri.segments),

@@ -445,9 +445,10 @@ def _remedies_html(a, pngs, u) -> str:
                      _verdict(bool(r["meets_target"]), "yes", "no"),
                      f"{r['volume'] / qu:.3g}", f"{r['max_depth'] / eu:.3g}", passes,
                      f"{r['iri'] / iu:.3g}"] + ["yes" if r[k] else "no" for k in meets])
+    # the IRI of the stretch the remedies treat, not the track's whole profile's
     parts.append(_table(["rank", "remedy", "worst DAF", f"DAF ≤ {a.target:.2f}",
-                         f"removed ({Q})", f"max cut ({E})", "passes", f"IRI ({Ri})"] + meets,
-                        rows, left=2, ident="remedy-table"))
+                         f"removed ({Q})", f"max cut ({E})", "passes",
+                         f"stretch IRI ({Ri})"] + meets, rows, left=2, ident="remedy-table"))
     parts.append(_img(pngs["remedies.png"], "remedies compared"))
     for i, t in enumerate(a.tracks):
         suffix = "" if len(a.tracks) == 1 else f"_{i + 1}"
