@@ -88,7 +88,7 @@ for lam in WAVELENGTHS:
 for name, p in list(filtered.items())[1:]:
     info = p.metadata["filter"]
     print(f"{name:>14}: removed RMS {np.std(profile.elevation - p.elevation) / inch:.4f} in, "
-          f"filter transient beyond the end extension {info['edge_length'] / ft:.0f} ft")
+          f"end effects reach {info['edge_length'] / ft:.0f} ft from each end")
 
 fig, ax = plt.subplots(figsize=(8, 3))
 for name in ("original", "20 ft removed", "30 ft removed"):

@@ -97,6 +97,25 @@ def test_bad_input():
         vb.bandpass(p, 10.0, padtype="mirror")
 
 
+def test_edge_length_says_how_far_the_ends_keep_band_content():
+    # The odd reflection is symmetric about the end sample, so a band-stop keeps each end's
+    # value: a stop-band sinusoid comes out whole at the last sample. edge_length had said
+    # 0 m with full padding; it is the slowest pole's decay to 1e-6 whatever the padding
+    # (4,302 samples of 0.05 m for a 20 ft band), and beyond it the wave is gone.
+    dx, lam = 0.05, 20 * ft
+    x = np.arange(0.0, 601.5, dx)
+    z = 1e-3 * np.sin(2 * np.pi * x / lam + 0.7)  # the band's centre
+    out = vb.bandstop(Profile(z, dx=dx), lam)
+    info = out.metadata["filter"]
+    assert info["edge_length"] == pytest.approx(4302 * dx, rel=1e-12)
+    assert out.elevation[-1] == pytest.approx(z[-1], rel=1e-6)
+    inner = (x > info["edge_length"]) & (x < x[-1] - info["edge_length"])
+    assert np.max(np.abs(out.elevation[inner])) < 1e-9  # 1e-8 of the 1 mm amplitude (guide)
+    # with no padding nothing was padded, and the metadata says so
+    bare = vb.bandstop(Profile(z, dx=dx), lam, padtype=None).metadata["filter"]
+    assert bare["padlen"] == 0 and bare["edge_length"] == info["edge_length"]
+
+
 def test_short_profile_reports_edge_length():
     p = Profile(np.random.default_rng(1).normal(0, 1e-3, 400), dx=0.1)
     out = vb.bandstop(p, 50 * ft)

@@ -310,6 +310,14 @@ def test_measured_psd_forms_agree_with_function():
         fr.response_psd(sys, _iso_c, 20.0, inputs=["zc", "zc_dot"])
     with pytest.raises(TypeError, match="profile_psd must be"):
         fr.response_psd(sys, 3.0, 20.0)
+    # a slope spectrum (m) had been taken as Gd(n) (m^3): a class C road's RMS contact force
+    # read 1.71 x the weight against 0.385 x from its elevation spectrum
+    road = vb.iso8608_profile(400.0, 0.05, road_class="C", seed=3)
+    slope = vb.profile_psd(road, quantity="slope")
+    with pytest.raises(ValueError, match="profile_psd must be an elevation spectrum Gd\\(n\\) "
+                       r"\(m\^3\), got a slope spectrum"):
+        fr.response_psd(sys, slope, 20.0)
+    fr.response_psd(sys, vb.profile_psd(road), 20.0)  # the elevation one is taken
 
 
 def test_class_letter_uses_iso8608_module():

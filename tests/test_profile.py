@@ -69,6 +69,11 @@ def test_resample(prof):
     c = prof.resample(0.25, method="cubic")
     np.testing.assert_allclose(c.elevation, (4 * (c.distance - 2.0)) ** 2 / 4, atol=1e-12)
     assert r.metadata["resampled"]["source_dx"] == 0.5
+    assert r.metadata["resampled"]["dropped"] == 0.0
+    # 2.5 m at 0.75 m: stations 2.0 ... 4.25, the last 0.25 m left out, and said so
+    coarse = prof.resample(0.75)
+    assert coarse.end == pytest.approx(4.25) and len(coarse) == 4
+    assert coarse.metadata["resampled"]["dropped"] == pytest.approx(0.25, abs=1e-12)
     with pytest.raises(ValueError, match="method"):
         prof.resample(0.25, method="nearest")
     with pytest.raises(ValueError, match="dx"):

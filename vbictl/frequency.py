@@ -875,6 +875,11 @@ def _profile_psd_function(profile_psd, waviness: float) -> tuple[Callable, tuple
     if callable(profile_psd):
         return profile_psd, None
     if hasattr(profile_psd, "n") and hasattr(profile_psd, "psd"):
+        quantity = getattr(profile_psd, "quantity", "elevation")
+        if quantity != "elevation":  # a slope spectrum (m) taken as Gd(n) (m^3): 4x the force
+            raise ValueError(f"profile_psd must be an elevation spectrum Gd(n) (m^3), got a "
+                             f"{quantity} spectrum; use profile_psd(profile) with its default "
+                             "quantity='elevation'")
         n_meas, g_meas = profile_psd.n, profile_psd.psd
     elif isinstance(profile_psd, (tuple, list)) and len(profile_psd) == 2:
         n_meas, g_meas = profile_psd

@@ -21,9 +21,16 @@ Before filtering, each end is extended by an odd (point-symmetric) reflection,
 ``2 z[0] - z[k]``, which continues both the elevation and the slope, so the
 filter sees no step at the ends. The extension length (``padlen="auto"``) is
 the number of samples over which the slowest filter pole decays to 1e-6, but at
-most ``len(profile) - 1``; when it had to be shortened, the filter transient
-reaches about ``metadata["filter"]["edge_length"]`` metres into the profile
-from each end. The output keeps every input station: nothing is cut off.
+most ``len(profile) - 1``. The output keeps every input station: nothing is cut
+off. But no extension makes the ends filtered as the middle is: the reflection
+is symmetric about the end sample, so a band-stop keeps each end's elevation as
+it is (a stop-band sinusoid comes out at its full value at the last sample and
+decays into the profile from there; a band-pass takes it to 0), and other
+padding (``"even"``, ``"constant"``, None) leaves transients of its own.
+``metadata["filter"]["edge_length"]`` is how far from each end that effect
+reaches: the slowest pole's decay to 1e-6, in metres (a 1 % residue reaches
+about a quarter of it); ``padlen`` is the extension actually used (0 with
+``padtype=None``).
 """
 
 from __future__ import annotations
@@ -102,8 +109,10 @@ def _filter(profile, btype, wavelength, rel_width, frequency, speed, order, padt
             raise ValueError(f"padlen must be < len(profile) = {n}, got {used}")
     z = signal.sosfiltfilt(sos, profile.elevation, padtype=padtype,
                            padlen=used if padtype else None)
+    # the end effects reach the slowest pole's decay into the profile whatever the padding
+    # (it had said 0 m with full padding, where a band-stop keeps each end's value)
     info = {"type": btype, "band": (lo, hi), "order": order, "padtype": padtype,
-            "padlen": used, "edge_length": max(decay - used, 0) * profile.dx}
+            "padlen": used if padtype else 0, "edge_length": min(decay, n) * profile.dx}
     return Profile(z, dx=profile.dx, start=profile.start, name=profile.name,
                    metadata={**profile.metadata, "filter": info})
 

@@ -360,6 +360,13 @@ class Profile:
         ``method`` is ``"linear"`` (the profile's own first-order hold) or
         ``"cubic"`` (a not-a-knot cubic spline). Resampling is never implicit.
 
+        The new samples are the profile's values at the new stations, without an
+        anti-alias filter: to a coarser ``dx``, wavelengths shorter than ``2 dx`` fold
+        into longer ones (a 0.3 m wave sampled every 0.25 m reads as a 1.5 m one), so
+        remove them first (:func:`vbictl.bandstop`) where they matter. The last station
+        is the last multiple of ``dx`` from :attr:`start` within :attr:`end`;
+        ``metadata["resampled"]["dropped"]`` is the length left beyond it (m).
+
         Examples
         --------
         >>> Profile([0.0, 1.0, 0.0], dx=1.0).resample(0.5).elevation.tolist()
@@ -378,7 +385,8 @@ class Profile:
 
             z = CubicSpline(self.distance, self.elevation)(grid)
         return self._replace(np.asarray(z, dtype=float), dx=dx,
-                             resampled={"method": method, "dx": dx, "source_dx": self.dx})
+                             resampled={"method": method, "dx": dx, "source_dx": self.dx,
+                                        "dropped": max(self.end - float(grid[-1]), 0.0)})
 
     def scale(self, factor: float) -> Profile:
         """Elevations multiplied by ``factor``.
