@@ -16,7 +16,7 @@ import pytest
 
 import vbictl as vb
 from vbictl import examples
-from vbictl.assessment import read_vehicles_csv
+from vbictl.assessment import builtin_vehicles, read_vehicles_csv
 from vbictl.cli import main
 from vbictl.units import ft, inch, lbf, mile, mph, slinch
 
@@ -357,8 +357,10 @@ def test_vehicle_table(tmp_path, capsys):
     ("name,mass [slinch],frequency [Hz],damping_ratio [Hz]\ntruck,200,3.2,0.2\n",
      "line 1, column 4 ('damping_ratio [Hz]')",
      "damping_ratio takes no unit: a fraction of critical damping; got [Hz]"),
+    # lbf/in has lbf s/in's SI factor, but it is a stiffness
     ("name,mass [slinch],stiffness [lbf/in],damping [lbf/in]\ntruck,200,80852,100\n",
-     "line 1, column 4 ('damping [lbf/in]')", "damping takes no unit: a coefficient in N s/m"),
+     "line 1, column 4 ('damping [lbf/in]')",
+     "[lbf/in] is not a unit of damping; damping units: Ns/m, kNs/m, lbfs/in, lbs/in, kips/in"),
     # two mass columns: the last one won
     ("name,mass [slinch],mass [kg],frequency [Hz]\ntruck,200,3,3.2\n",
      "line 1, column 3 ('mass [kg]')", "column 'mass' is also column 2; give each column once"),
@@ -396,6 +398,19 @@ def test_vehicle_table_si_without_units(tmp_path):
         assert truck.damping == 281691.0
         assert truck.frequencies[0] == pytest.approx(3.2, rel=1e-5)
         assert truck.damping_ratio == pytest.approx(0.2, rel=1e-6)
+
+
+def test_vehicle_table_damping_in_us_units(tmp_path):
+    # The notes' 10.5 Hz truck: 200 slinch, 879292 lb/in, 2652.23 lbf s/in (builtin
+    # 'truck-10.5hz'); 1 lbf s/in = 4.4482216 N / 0.0254 m s = 175.1268 N s/m
+    table = tmp_path / "us.csv"
+    table.write_text("name,mass [slinch],stiffness [lbf/in],damping [lbf*s/in]\n"
+                     "t,200,879292,2652.23\nsi,200,879292,464476.6N*s/m\n")
+    fleet = read_vehicles_csv(table)
+    assert fleet["t"].damping == pytest.approx(2652.23 * lbf / inch, rel=1e-15)
+    assert fleet["si"].damping == pytest.approx(2652.23 * lbf / inch, rel=1e-6)
+    assert fleet["t"].damping == pytest.approx(
+        builtin_vehicles()["truck-10.5hz"].damping, rel=1e-6)
 
 
 def test_report_folder_holds_one_run(tmp_path, monkeypatch):

@@ -144,13 +144,10 @@ def builtin_vehicles() -> dict[str, Vehicle]:
 #: The columns with units: their kind of quantity (a key of :data:`vbictl.units.DIMENSIONS`)
 #: and the SI unit a number without one is in.
 _COLUMN_DIMENSIONS = {"mass": ("mass", "kg"), "frequency": ("frequency", "Hz"),
-                      "stiffness": ("stiffness", "N/m")}
+                      "stiffness": ("stiffness", "N/m"), "damping": ("damping", "Ns/m")}
 #: The columns that take no unit, and what they hold instead.
 _NO_UNIT = {"name": "a label", "type": "a label",
-            "damping_ratio": "a fraction of critical damping",
-            # vbictl.units has no damping unit (N s/m, lbf s/in): lbf/in, whose SI factor is
-            # that of lbf s/in, is a stiffness, refused here rather than taken for one
-            "damping": "a coefficient in N s/m (vbictl.units has no damping unit)"}
+            "damping_ratio": "a fraction of critical damping"}
 _VEHICLE_COLUMNS = {*_COLUMN_DIMENSIONS, *_NO_UNIT}
 
 
@@ -226,8 +223,8 @@ def read_vehicles_csv(path) -> dict[str, Vehicle]:
     ``frequency [Hz]``, ``stiffness [lbf/in]``) or in a cell (``200slinch``);
     a unit in a cell wins. Any unit of :func:`vbictl.units.parse_quantity` of
     the column's kind (:data:`vbictl.units.DIMENSIONS`: mass, frequency,
-    stiffness). ``damping_ratio`` and ``damping`` take no unit (``damping`` in
-    N s/m), nor do ``name`` and ``type``. Each column appears once.
+    stiffness, damping: ``damping [lbf*s/in]``). ``damping_ratio`` takes no
+    unit, nor do ``name`` and ``type``. Each column appears once.
 
     Parameters
     ----------

@@ -96,7 +96,10 @@ _UNIT_NAMES = {
     "slinch/ft": slinch / ft, "slug/ft": slug / ft,
     # flexural rigidity, written N*m^2 or Nm2 (the "*" and "^" are optional)
     "Nm2": 1.0, "kNm2": 1e3, "lbfin2": lbf * inch**2, "lbin2": lbf * inch**2,
-    "kipin2": kip * inch**2, "kipft2": kip * ft**2, "": 1.0,
+    "kipin2": kip * inch**2, "kipft2": kip * ft**2,
+    # damping coefficient, written N*s/m or lbf*s/in (the notes' 2652.23 lbf s/in)
+    "Ns/m": 1.0, "kNs/m": 1e3, "lbfs/in": lbf * s / inch, "lbs/in": lbf * s / inch,
+    "kips/in": kip * s / inch, "": 1.0,
 }
 
 #: The units of each kind of quantity (keys of the unit table, without ``*`` and ``^``):
@@ -108,6 +111,7 @@ DIMENSIONS = {
     "mass per length": ("kg/m", "slinch/in", "slinch/ft", "slug/ft"),
     "force": ("N", "kN", "lbf", "lb", "kip"),
     "stiffness": ("N/m", "kN/m", "lbf/in", "lb/in", "kip/in", "kip/ft"),
+    "damping": ("Ns/m", "kNs/m", "lbfs/in", "lbs/in", "kips/in"),
     "flexural rigidity": ("Nm2", "kNm2", "lbfin2", "lbin2", "kipin2", "kipft2"),
     "frequency": ("Hz",),
     "time": ("s", "ms"),
@@ -115,7 +119,8 @@ DIMENSIONS = {
 
 #: The unit an error message suggests for each kind of quantity (US customary first).
 _SUGGESTED = {"length": "ft", "speed": "mph", "mass": "slinch", "mass per length": "kg/m",
-              "force": "lbf", "stiffness": "lbf/in", "flexural rigidity": "lbf*in^2",
+              "force": "lbf", "stiffness": "lbf/in", "damping": "lbf*s/in",
+              "flexural rigidity": "lbf*in^2",
               "frequency": "Hz", "time": "s"}
 
 
@@ -167,7 +172,7 @@ def parse_quantity(text: str, *, name: str = "value", default_unit: str = "",
         unit = _SUGGESTED.get(dimension, "ft")
         raise ValueError(f"{name}: {text.strip()!r} has no unit; give a {kind} with its unit, "
                          f"e.g. {name} {match.group(1)}{unit}")
-    unit = given or default_unit
+    unit = given or default_unit.replace("*", "").replace("^", "")  # as the text's own unit
     if unit not in _UNIT_NAMES:
         known = ", ".join(sorted(u for u in (DIMENSIONS.get(dimension) or _UNIT_NAMES) if u))
         raise ValueError(f"{name}: unknown unit {unit!r} in {text!r}; known units: {known}")
