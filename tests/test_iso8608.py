@@ -307,7 +307,7 @@ def test_bad_input():
         vb.iso8608_profile(100.0, 0.1, gd0=1e-4, band=(0.5, 0.1))
     with pytest.raises(TypeError, match="seed"):
         vb.iso8608_profile(100.0, 0.1, gd0=1e-4, seed=1.5)
-    with pytest.raises(ValueError, match=r"seed must be None, an int >= 0 .*got -1"):
+    with pytest.raises(ValueError, match=r"seed must be None, an int >= 0, .*got -1"):
         vb.iso8608_profile(100.0, 0.1, gd0=1e-4, seed=-1)  # numpy: "expected non-negative"
     with pytest.raises(ValueError, match="dx"):
         vb.iso8608_profile(100.0, -0.1, gd0=1e-4)

@@ -48,6 +48,20 @@ def test_scalars_that_overflow_or_are_missing():
         vb.Profile(np.zeros(5), 0.1, metadata=[1, 2])
 
 
+def test_seeds_are_checked_in_one_place():
+    # numpy took True for 1 and said "expected non-negative integer" for -1, naming nothing;
+    # every seeded function goes through check.generator
+    for bad, exc in ((True, TypeError), (1.5, TypeError), ("1", TypeError), (-1, ValueError)):
+        with pytest.raises(exc, match=r"^seed must be None, an int >= 0, a "
+                           r"numpy\.random\.SeedSequence or a numpy\.random\.Generator"):
+            check.generator("seed", bad)
+    g = np.random.default_rng(1)
+    assert check.generator("seed", g) is g
+    assert check.generator("seed", 7).random() == np.random.default_rng(7).random()
+    with pytest.raises(ValueError, match="^seed must be None, an int >= 0"):
+        vb.random_traffic([vb.MovingForce(1e4)], speed=20.0, arrival_rate=1.0, count=3, seed=-1)
+
+
 def test_counts_are_not_truncated():
     with pytest.raises(ValueError, match="n_modes must be a whole number"):
         Scenario(n_modes=1.7).build()

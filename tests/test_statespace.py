@@ -8,7 +8,6 @@ the signal names. The textbook realisations are sometimes other coordinates than
 """
 
 import copy
-import inspect
 import pickle
 import warnings
 
@@ -455,11 +454,6 @@ def test_crossing_response_plot_takes_python_controls_keywords_too():
                                         r"control\.time_response_plot\(response, overlay_"):
         vb.plotting.crossing_plot(resp, overlay_signals=True)
     plt.close("all")
-    # every named keyword of the installed time_response_plot is routed, less the three
-    # both plots take (its **kwargs ones are read off its docstring, so listed by hand)
-    named = set(inspect.signature(ct.time_response_plot).parameters) - {
-        "data", "fmt", "kwargs", "ax", "label", "title"}
-    assert named <= vb.CrossingResponse._TIME_RESPONSE_PLOT_KEYWORDS
 
 
 def test_crossings_never_build_the_python_control_part():

@@ -349,7 +349,8 @@ def test_monte_carlo_argument_checks():
         with pytest.raises(ValueError, match=r"^offset_range must be a pair \(min, max\) in "
                            "m, got"):
             monte_carlo(3, SMALL, vary="offset", offset_range=bad)
-    text = "seed must be None, an integer >= 0 or a numpy.random.Generator, got "
+    text = ("seed must be None, an int >= 0, a numpy.random.SeedSequence or a "
+            "numpy.random.Generator, got ")
     with pytest.raises(TypeError, match=f"^{text}1.5$"):
         monte_carlo(3, SMALL, seed=1.5)
     with pytest.raises(TypeError, match=f"^{text}True$"):

@@ -148,3 +148,19 @@ class ParameterError(ValueError):
 def literal(text) -> str:
     """``text`` safe inside a :class:`ParameterError` template (braces doubled)."""
     return str(text).replace("{", "{{").replace("}", "}}")
+
+
+def generator(name: str, seed) -> np.random.Generator:
+    """``seed`` as a numpy Generator: None, an int >= 0, a ``SeedSequence`` or a Generator
+    (taken as it is). numpy's own refusals name no parameter ("expected non-negative
+    integer") and take ``True`` for 1."""
+    if isinstance(seed, np.random.Generator):
+        return seed
+    text = (f"{name} must be None, an int >= 0, a numpy.random.SeedSequence or a "
+            f"numpy.random.Generator, got {seed!r}")
+    if isinstance(seed, numbers.Integral) and not isinstance(seed, (bool, np.bool_)):
+        if seed < 0:
+            raise ValueError(text)
+    elif not (seed is None or isinstance(seed, np.random.SeedSequence)):
+        raise TypeError(text)
+    return np.random.default_rng(seed)

@@ -238,7 +238,7 @@ def _split(cases, test, seed):
     if not 1 <= k <= n - 1:
         raise ValueError(f"test = {test!r} of {n} references holds out {k}: it must leave at "
                          "least one reference to fit and one to test")
-    order = np.random.default_rng(seed).permutation(n)
+    order = check.generator("seed", seed).permutation(n)
     return sorted(order[k:].tolist()), sorted(order[:k].tolist())
 
 

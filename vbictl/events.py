@@ -820,7 +820,7 @@ def random_traffic(vehicles: Sequence[Vehicle] | pd.DataFrame, *, speed: float,
         vehicles = list(vehicles["vehicle"])
     vehicles = _vehicle_list("vehicles", vehicles)
     speed = check.positive("speed", speed)
-    rng = np.random.default_rng(seed)
+    rng = check.generator("seed", seed)
     if (arrival_rate is None) == (headways is None):
         raise ValueError("give exactly one of arrival_rate (1/s) and headways (s)")
     if headways is not None:

@@ -22,6 +22,7 @@ deflection is upward positive; the contact force is compressive positive.
 from __future__ import annotations
 
 import contextvars
+import inspect
 import warnings
 from collections.abc import Sequence
 from dataclasses import replace
@@ -737,15 +738,15 @@ class CrossingResponse(ct.TimeResponseData):
                              f"{at:g} m (it has {other.output_points.tolist()})")
         return float(np.max(np.abs(other.y[other._slices["deflection"]][hit[0]])))
 
-    #: Keywords of control.time_response_plot (python-control 0.10: its named parameters
-    #: and the "Other Parameters" it takes out of its **kwargs) that the crossing plot does
-    #: not take (both take ``ax``, ``label`` and ``title``): given one, :meth:`plot` is
-    #: python-control's.
-    _TIME_RESPONSE_PLOT_KEYWORDS = frozenset({
-        "add_initial_zero", "input_props", "legend_loc", "legend_map", "output_props",
-        "overlay_signals", "overlay_traces", "plot_inputs", "plot_outputs", "rcParams",
-        "relabel", "sharex", "sharey", "show_legend", "time_label", "trace_labels",
-        "trace_props", "transpose"})
+    #: Keywords of control.time_response_plot that the crossing plot does not take (both
+    #: take ``ax``, ``label`` and ``title``): given one, :meth:`plot` is python-control's.
+    #: Its named parameters are read off the installed version; the "Other Parameters" it
+    #: takes out of its ``**kwargs`` are python-control 0.10's, listed by hand.
+    _TIME_RESPONSE_PLOT_KEYWORDS = frozenset(
+        (set(inspect.signature(ct.time_response_plot).parameters)
+         - {"data", "fmt", "kwargs", "ax", "label", "title"})
+        | {"input_props", "legend_loc", "legend_map", "output_props", "rcParams", "sharex",
+           "sharey", "show_legend", "time_label", "trace_props"})
 
     def plot(self, *fmt, **kwargs):
         """Deflection, contact force and acceleration against position; python-control's

@@ -46,7 +46,6 @@ import hashlib
 import itertools
 import json
 import math
-import numbers
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from types import SimpleNamespace
@@ -950,14 +949,7 @@ def monte_carlo(n_samples: int, scenario: Scenario | None = None, *,
                          f"vary={vary!r}")
     check.choice("static", static, STATIC_CONVENTIONS)
     check.choice("sense", sense, DAF_SENSES)
-    if not (seed is None or isinstance(seed, np.random.Generator)):
-        # numpy's own refusals name no parameter (SeedSequence, "expected non-negative")
-        text = f"seed must be None, an integer >= 0 or a numpy.random.Generator, got {seed!r}"
-        if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
-            raise TypeError(text)
-        if seed < 0:
-            raise ValueError(text)
-    rng = np.random.default_rng(seed)
+    rng = check.generator("seed", seed)
     realisations = (rng.integers(0, 2**31, n) if "phase" in vary
                     else np.full(n, scenario.realisation))
     if "offset" in vary:

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import functools
 import math
-import numbers
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -183,19 +182,6 @@ def _power_between(a, b, gd0, w, n0):
     if abs(w - 1.0) < 1e-12:
         return gd0 * n0 * np.log(b / a)
     return gd0 * n0**w * (b ** (1 - w) - a ** (1 - w)) / (1 - w)
-
-
-def _rng(seed) -> np.random.Generator:
-    if isinstance(seed, np.random.Generator):
-        return seed
-    if seed is None or (isinstance(seed, numbers.Integral) and not isinstance(seed, bool)):
-        if seed is not None and seed < 0:  # numpy's refusal names no parameter
-            raise ValueError(f"seed must be None, an int >= 0 or a numpy.random.Generator, "
-                             f"got {seed!r}")
-        return np.random.default_rng(seed)
-    if isinstance(seed, np.random.SeedSequence):
-        return np.random.default_rng(seed)
-    raise TypeError(f"seed must be None, an int or a numpy.random.Generator, got {seed!r}")
 
 
 #: Bytes of spectral coefficients synthesised by one FFT call (a block of realisations):
@@ -584,7 +570,8 @@ def _iso8608_profiles(length, dx, seeds, names, *, road_class=None, gd0=None,
         band = (ISO8608_BAND[0], min(ISO8608_BAND[1], nyquist))
     lo, hi = _check_band(band, nyquist)
     # seed words (a uint32 array, a row each) go as they are: _realisations draws for them
-    rngs = seeds if isinstance(seeds, np.ndarray) else [_rng(seed) for seed in seeds]
+    rngs = (seeds if isinstance(seeds, np.ndarray)
+            else [check.generator("seed", seed) for seed in seeds])
     _grid_size(length, dx, "dx")  # refuses a unit mistake (1e11 samples) before allocating
     n_samples = int(np.floor(length / dx + 1e-9)) + 1
     if n_samples < 2:
@@ -910,7 +897,7 @@ def profile_library(iris: Sequence[float], wavinesses: Sequence[float], realisat
         check.real("wavinesses", w)
     if not iris or not wavinesses:
         raise ValueError("iris and wavinesses must each hold at least one value")
-    rng = _rng(seed)
+    rng = check.generator("seed", seed)
     children = np.random.SeedSequence(int(rng.integers(0, 2**63))).spawn(
         len(wavinesses) * realisations)
     base = {}
