@@ -360,7 +360,10 @@ def octave_bands(spectrum: ProfileSpectrum, fraction: float = 1.0,
 def power_at(profile: Profile | ProfileSpectrum, spatial_frequency: float | None = None, *,
              bridge_frequency: float | None = None, speed: float = 50 * mph,
              **psd_kwargs) -> float:
-    """Elevation PSD at one spatial frequency: the notes' "characterization parameter 1".
+    """A profile's PSD at one spatial frequency: the notes' "characterization parameter 1".
+
+    The elevation PSD by default (the notes' parameter); the slope or acceleration PSD
+    where ``quantity`` says so, or of a spectrum of that quantity.
 
     Give either ``spatial_frequency`` or ``bridge_frequency``: the profile
     feature that forces a bridge of natural frequency ``f`` at speed ``v`` has
@@ -384,7 +387,8 @@ def power_at(profile: Profile | ProfileSpectrum, spatial_frequency: float | None
     Returns
     -------
     float
-        The PSD (m^3 for elevation) at ``n``, log-log interpolated between bins.
+        The PSD at ``n``, log-log interpolated between bins, in the spectrum's units
+        (m^3 for elevation, m for slope, 1/m for acceleration).
 
     Examples
     --------
