@@ -602,6 +602,24 @@ def test_daf_vs_speed_given_wavelengths_and_bad_input():
         vb.daf_vs_speed(bridge, vb.MovingForce(1e5), None, [20.0], static="crawl")
 
 
+def test_daf_vs_speed_start_is_each_crossings():
+    # a record with no approach: how the car starts changes the DAFs, and each member's is
+    # the single crossing's with that start (the batch shares the finest member's step)
+    bridge = vb.SimplySupportedBeam.from_frequency(40.0, 4.0, mass=4e4, damping_ratio=0.02)
+    car = vb.SprungMass.from_frequency(2e3, 1.2, 0.1)
+    x = np.arange(0.0, 40.01, 0.05)
+    road = vb.Profile(0.005 * np.sin(2 * np.pi * x / 3.0) + 0.01 * x / 40.0, dx=0.05)
+    speeds = [10.0, 12.0]
+    rest = vb.daf_vs_speed(bridge, car, road, speeds, start="rest")
+    slope = vb.daf_vs_speed(bridge, car, road, speeds)
+    for res, start in ((rest, "rest"), (slope, "slope")):
+        one = vb.crossing_response(bridge, car, road, 12.0, start=start)
+        assert res.daf[1] == pytest.approx(one.daf(), rel=1e-3)
+    assert np.all(np.abs(rest.daf - slope.daf) > 1e-3)
+    with pytest.raises(ValueError, match="start must be one of"):
+        vb.daf_vs_speed(bridge, car, road, speeds, start="parked")
+
+
 def test_seed_words_make_the_generator_of_the_list():
     # the uint32 words are numpy's own conversion of a list of small ints: the same
     # generator, so each sample's road is the one default_rng([seed, realisation, w]) gives

@@ -1173,8 +1173,8 @@ def dominant_wavelengths(profile: Profile, count: int = 3, *,
 def daf_vs_speed(bridge: Bridge, vehicle: Vehicle, profile: Profile | None, speeds: ArrayLike, *,
                  bridge_start: float = 0.0, static: StaticConvention = "model",
                  window: None | str | tuple[float, float] = None, sense: DafSense = "down",
-                 wavelengths: ArrayLike | None = None, n_dominant: int = 3, dt: float | None = None
-                 ) -> DafSpeedMap:
+                 wavelengths: ArrayLike | None = None, n_dominant: int = 3, dt: float | None = None,
+                 start: str = "slope") -> DafSpeedMap:
     """Dynamic amplification of one bridge over a range of speeds, batched.
 
     Runs :func:`vbictl.batch_crossings` (one vectorised batch, one member per speed) and
@@ -1205,6 +1205,10 @@ def daf_vs_speed(bridge: Bridge, vehicle: Vehicle, profile: Profile | None, spee
         ``[min(speeds) / f_max, max(speeds) / f_1]``, by :func:`dominant_wavelengths`.
     dt : float, optional
         Largest time step (s), as in :func:`vbictl.batch_crossings`.
+    start : {"slope", "rest", "equilibrium"}, optional
+        How the vehicle starts at every speed, as in :func:`vbictl.crossing_response`
+        (default ``"slope"``; ``"rest"`` is the study notes' start). On a record with no
+        approach before the span the DAFs depend on it.
 
     Returns
     -------
@@ -1236,7 +1240,8 @@ def daf_vs_speed(bridge: Bridge, vehicle: Vehicle, profile: Profile | None, spee
         hi = min(v.max() / f_b.min(), profile.length / 2)
         lam = (dominant_wavelengths(profile, n_dominant, band=(lo, hi)) if hi > lo
                else np.zeros(0))
+    check.choice("start", start, START_CONVENTIONS)
     batch = batch_crossings(bridge, vehicle, profile, v, bridge_start=bridge_start, dt=dt,
-                            static=static, window=window, sense=sense)
+                            static=static, window=window, sense=sense, start=start)
     daf = np.asarray(batch["daf"], dtype=float).reshape(v.size, -1)[:, 0]
     return DafSpeedMap(v, daf, static, window, f_b, lam, batch)
