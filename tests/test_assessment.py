@@ -444,6 +444,36 @@ def test_report_folder_holds_one_run(tmp_path, monkeypatch):
     assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
 
 
+def test_initial_state_option(tmp_path, capsys):
+    # --initial is batch_crossings' start: on a profile of the span alone (--approach 0)
+    # the notes' start at rest and the default riding the first slope give other DAFs
+    road = vb.iso8608_profile(150 * ft, 1 * inch, road_class="C", seed=4)
+    road = vb.Profile(road.elevation + 0.02 * road.distance / road.end, road.dx)  # a grade
+    csv = tmp_path / "span.csv"
+    vb.write_profile_csv(csv, road)
+    bridge, truck = examples.notes_bridge_140ft(), examples.notes_test_truck()
+    dafs = {}
+    for initial in ("slope", "rest"):
+        out = tmp_path / initial
+        rc, _, _ = _run(["assess", str(csv), "--span", "140ft", "--frequency", "3Hz", "--mass",
+                         "2000slinch", "--approach", "0", "--speeds", "50mph", "--vehicle",
+                         "test-truck", "--initial", initial, "--no-remedies", "--out",
+                         str(out)], capsys)
+        assert rc == 0
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["settings"]["start"] == initial
+        dafs[initial] = summary["crossings"][0]["daf"]
+        read = vb.read_profile_csv(csv)  # the file's digits
+        direct = _quiet_batch(bridge, truck, read, [50 * mph], bridge_start=0.0,
+                              until=read.end, start=initial)
+        # measured 1.6e-8 apart (the report crosses the stretch it cuts from the file)
+        assert dafs[initial] == pytest.approx(direct["daf"][0], rel=1e-6)
+    assert abs(dafs["rest"] - dafs["slope"]) > 1e-3  # measured 1.958 and 2.107
+    with pytest.raises(SystemExit) as exc:  # argparse's choices: its usage line and exit 2
+        main(["assess", str(csv), "--initial", "parked"])
+    assert exc.value.code == 2 and "--initial" in capsys.readouterr().err
+
+
 def test_assessment_api_without_remedies():
     road = vb.iso8608_profile(260 * ft, 1 * inch, road_class="A", seed=5)
     with warnings.catch_warnings():

@@ -21,7 +21,7 @@ PLAIN = {"seed", "stiffness_factor", "damping", "modes", "target"}
 OTHER = {"help", "out", "road_class", "file", "profile", "continuous_out", "unit", "init",
          "no_moving_average", "distance_unit", "elevation_unit", "delimiter", "kind", "grind",
          "station_unit", "example", "track", "calibration", "vehicle", "vehicles", "static",
-         "window", "sense", "no_remedies", "no_bridge_grinding", "units"}
+         "window", "sense", "no_remedies", "no_bridge_grinding", "units", "initial"}
 
 
 def _subparsers():

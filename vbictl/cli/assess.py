@@ -104,6 +104,11 @@ def register(subparsers) -> None:
     v.add_argument("--start", metavar="STATION",
                    help="profile station where the vehicle starts, with a unit, for a bridge "
                         "inside a longer profile, e.g. 2000ft (default the first station)")
+    v.add_argument("--initial", choices=("slope", "rest", "equilibrium"), default="slope",
+                   help="how the vehicle starts: in equilibrium riding the first slope "
+                        "(default), at rest on the first elevation (the study notes' start), or "
+                        "with the bridge statically deflected under it; it matters where the "
+                        "profile has little or no approach (--approach 0)")
     a = p.add_argument_group("analysis")
     a.add_argument("--static", choices=("model", "beam"), default="model",
                    help="DAF static reference of the headline DAF and IM (both are reported)")
@@ -316,6 +321,7 @@ def run(args) -> int:
                         target=_target(args.target), machine=machine_from_args(args),
                         dt=quantity(args.dt, "--dt", "time", positive=True),
                         vehicle_start=quantity(args.start, "--start", "length"),
+                        start=args.initial,
                         show_progress=None)
     print(result.summary())
     paths = result.write_report(Path(args.out), units=args.units)
