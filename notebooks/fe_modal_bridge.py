@@ -15,9 +15,13 @@
 # # Bring your own bridge: a grillage's modes against the line model
 #
 # The study notes compared their single-line state-space model with 3D finite-element
-# models of real bridges and found it off by about 7 % in amplification on average, with
-# 10-20 % in single cases: a line cannot share load across the deck, has no torsional
-# modes and does not know where across the width the vehicle runs. `vb.ModalBridge` takes
+# (LUSAS) models of real bridges, in plots: the line predicts single spans well and
+# underestimates two-span bridges. Measured against those LUSAS runs, a correctly
+# integrated line model is off by about 7 % in amplification on average (6.8 % on one
+# span, 7.2 % on two), with 10-20 % in single cases -- this project's measurement, from
+# its issue tracker (issue 14), not a figure of the notes. A line cannot share load across
+# the deck, has no torsional modes and does not know where across the width the vehicle
+# runs. `vb.ModalBridge` takes
 # the modes of any FE model, sampled along each vehicle path, and runs them on vbictl's
 # engine. Here the FE models are **OpenSees grillages** of the notes' three test bridges,
 # built by `vb.examples` (`pip install "vbictl[fe]"` for OpenSeesPy): first the 100 ft
@@ -240,12 +244,13 @@ cases = {100: study(100)}
 #
 # In the full study (180 cases, the table at the end) the line model differs from the grillage
 # by 6.3 % on average on the single span and 8.4 % on two spans (mean absolute; up to
-# 22 % and 37 % in single cases) -- close to what the notes found between the same line
-# model and their LUSAS models (6.8 % and 7.2 %). On average the line is within 5 % of
+# 22 % and 37 % in single cases) -- close to the 6.8 % and 7.2 % measured between the same
+# line model and the notes' LUSAS runs (above). On average the line is within 5 % of
 # the grillage (3.2 % and 4.9 % high on one span for vehicles 2 and 4); the spread is the
 # point: which girder, which path, which mode the vehicle excites. The largest mean
-# differences are on path 3 with vehicle 2 (9 % on one span, 15 % on two), the path over
-# the centre girder that mode 3 moves most. The FE static solve and the 30 modes' own
+# differences on one span are path 1 with vehicle 4 and path 3 with vehicle 2 (9 % each);
+# on two spans path 3 with vehicle 2 (15 %), the path over the centre girder that mode 3
+# moves most. The FE static solve and the 30 modes' own
 # static influence give amplifications within 1.6 % of each other (the modes' truncation).
 #
 # How converged the grillage's numbers are (measured on two profiles, ISO_C10-300e-06_w-2_1
@@ -334,7 +339,8 @@ cases[140] = study(140)
 # | 100 ft (vehicles 2, 4; 3 paths) | 180 | 6.3 % (22 %) | 8.4 % (37 %) |
 # | 140 ft (vehicles 3, 4; 1 path) | 60 | 1.3 % (2.9 %) | 8.2 % (38 %) |
 #
-# The notes found 6.8 % and 7.2 % between the same line model and their LUSAS models.
+# Between the same line model and the notes' LUSAS runs: 6.8 % and 7.2 % (measured by this
+# project, above; the notes show that comparison as plots).
 # The grillages are calibrated to the same single-span facts as the line, so their
 # differences are the line's form -- one path's stiffness, one mode a span -- except on
 # two spans, where neither is fitted (the line takes the source's two-span K_mid, the

@@ -14,10 +14,11 @@
 # %% [markdown]
 # # Power at the bridge-critical spatial frequency against the DAF
 #
-# The study notes' "limited parametric study" ("Profile Characterization Parameter 1")
-# asks whether one number of a profile's frequency content predicts the bridge's dynamic
-# amplification: the power of the profile at the spatial frequency whose forcing
-# frequency equals the bridge's,
+# The study notes' "limited parametric study" (their "power of profile at spatial frequency
+# n = fnb/vel": "Profile Characterization Parameter 1" taken at each crossing's own speed
+# instead of at 50 mph) asks whether one number of a profile's frequency content
+# predicts the bridge's dynamic amplification: the power of the profile at the spatial
+# frequency whose forcing frequency equals the bridge's,
 #
 # $$n_b = f_b / v \qquad (\lambda_b = v / f_b),$$
 #

@@ -169,6 +169,46 @@ ax.legend(fontsize=8, ncol=2)
 plt.show()
 
 # %% [markdown]
+# ### Where the span starts
+#
+# The notes' script for this case sets two starts: `vb_ssmodel.bridge_start = 320*12`
+# (3840 in, the line model's, used above) and `start = 3864` -- where the 3D FE model's
+# paths meet the skewed span (`../shared/reference/fe-models.md`: 3864 in and 3894.84 in;
+# `vb.examples.NOTES_40FT["path_starts"]`). A line model compared with that FE model
+# crosses a stretch of road 24 in earlier than the FE vehicle does. How much that alone
+# moves the line model's results:
+
+# %%
+FE_START = vb.examples.NOTES_40FT["path_starts"][0]   # 3864 in
+shift_rows = []
+for sf in (1.0, 1.12, 4.07):
+    b = vb.examples.notes_bridge_40ft(calibration="mode", stiffness_factor=sf)
+    r = vb.crossing_response(b, truck, profile, SPEED, bridge_start=FE_START)
+    here = responses["mode", sf]
+    shift_rows.append({"factor": sf, "max defl. at 3840 in (in)": here.max_displacement / inch,
+                       "max defl. at 3864 in (in)": r.max_displacement / inch,
+                       "DAF beam at 3840 in": here.daf("beam", window="notes"),
+                       "DAF beam at 3864 in": r.daf("beam", window="notes")})
+shift_table = pd.DataFrame(shift_rows)
+print(shift_table.round(3).to_string(index=False))
+change = (shift_table["max defl. at 3864 in (in)"] / shift_table["max defl. at 3840 in (in)"]
+          - 1.0)
+by_factor = shift_table["max defl. at 3840 in (in)"].iloc[1] / shift_table[
+    "max defl. at 3840 in (in)"].iloc[0] - 1.0
+print(f"moving the span 24 in changes the largest deflection by {100 * change.iloc[0]:+.0f} % "
+      f"at factor 1 and {100 * change.iloc[-1]:+.0f} % at factor 4.07; factor 1.12 instead "
+      f"of 1 changes it by {100 * by_factor:+.0f} %")
+# the text below: the shift moves the deflection more than the notes' amplification factor
+assert abs(change.iloc[0]) > abs(by_factor)
+
+# %% [markdown]
+# On this rough road a 24 in shift of the span changes the line model's deflection more
+# than the step from factor 1 to the notes' 1.12 does. A factor fitted to an FE history is
+# then only as good as the alignment of the two models' roads: part of the notes' 4.07
+# for the whole history may be this offset rather than the bridge's stiffness. To compare
+# with an FE run, give the line model the FE path's own start.
+
+# %% [markdown]
 # ## `calibrate`: recovering a known factor
 #
 # A synthetic reference: the "mode"-calibrated line model with factor 1.12 (the notes'

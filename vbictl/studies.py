@@ -125,8 +125,9 @@ METRICS = {
     "lift_off": ("1", "whether the wheel would leave the road"),
     "profile_iri": ("m/km", "IRI of the profile the vehicle crossed, approach and bridge"),
     "critical_power": ("m^3", "elevation PSD of that profile at the bridge-critical spatial "
-                              "frequency n = f_b / v (the notes' parameter 1; NaN where the "
-                              "road is too short to resolve n)"),
+                              "frequency n = f_b / v at the crossing's speed (the notes' "
+                              "parameter 1 as their parametric study takes it; NaN where "
+                              "the road is too short to resolve n)"),
 }
 
 
