@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from vbictl import Profile, cli, iri, mri, read_erd, write_erd, write_profile_csv
+from vbictl import (Profile, cli, continuous_iri, iri, mri, read_erd, read_profile_csv,
+                    write_erd, write_profile_csv)
 from vbictl.units import ft, mile
 
 
@@ -60,9 +61,24 @@ def test_continuous_and_csv(tmp_path, capsys):
     assert float(row[3]) == pytest.approx(overall, abs=0.006)
     assert "Continuous IRI over 7.62 m" in out
     table = pd.read_csv(out_csv)
-    assert list(table.columns) == ["station", "track"]
+    assert list(table.columns) == ["station [m]", "track [m/km]"]
     first = iri(p, start=10.0).start  # the first sample at or after 10 m
-    assert table["station"].iloc[0] == pytest.approx(first + 0.5 * 300 * 0.0254)
+    assert table["station [m]"].iloc[0] == pytest.approx(first + 0.5 * 300 * 0.0254)
+    read = read_profile_csv(path)  # the profile as the command reads it back
+    ref = continuous_iri(read, 25 * ft, start=10.0)
+    np.testing.assert_allclose(table["track [m/km]"], ref["iri"], rtol=1e-12)
+    # in US units as the printed report: stations in ft, IRI in in/mi, each named
+    assert cli.main(["iri", str(path), "--continuous", "25ft", "--continuous-out",
+                     str(out_csv), "--start", "10m", "--unit", "in/mi"]) == 0
+    out = capsys.readouterr().out
+    table = pd.read_csv(out_csv)
+    assert list(table.columns) == ["station [ft]", "track [in/mi]"]
+    np.testing.assert_allclose(table["station [ft]"], ref["station"] / ft, rtol=1e-12)
+    peak = int(table["track [in/mi]"].to_numpy().argmax())
+    assert f"{table['station [ft]'][peak]:.2f}" in out  # the report's "at (ft)"
+    np.testing.assert_allclose(table["track [in/mi]"],
+                               continuous_iri(read, 25 * ft, start=10.0, unit="in/mi")["iri"],
+                               rtol=1e-12)
 
 
 def test_whitespace_csv_and_units(tmp_path, capsys):

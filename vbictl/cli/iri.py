@@ -156,9 +156,12 @@ def run(args: argparse.Namespace) -> int:
                          f"{df['iri'].mean():.2f}"])
         print(_table(["track", "max", f"at ({sunit})", "mean"], crow))
         if args.continuous_out:
-            out = frames[0][["station"]].copy()
+            # the printed report's units, named in each header as assess's CSV files do
+            # (the stations had been written in m under a report in ft)
+            out = frames[0][["station"]].rename(columns={"station": f"station [{sunit}]"})
+            out /= sscale
             for name, df in zip(names, frames):
-                out[name] = df["iri"].to_numpy()
+                out[f"{name} [{args.unit}]"] = df["iri"].to_numpy()
             out.to_csv(args.continuous_out, index=False)
             print(f"written: {args.continuous_out}")
     return 0
