@@ -66,3 +66,22 @@ def test_zero_is_zero_in_any_unit(capsys):
     assert quantity("0ft", "--approach", "length") == 0.0
     with pytest.raises(ValueError, match="--approach: '0.0001' has no unit"):
         quantity("0.0001", "--approach", "length")
+
+
+def test_a_reader_that_leaves_is_not_bad_input(monkeypatch, capsys):
+    # `vbictl straightedge f.csv | head -1` once printed "error: [Errno 32] Broken pipe" and
+    # exited 2, the status the help keeps for bad input; now quietly 141 (128 + SIGPIPE),
+    # stdout pointed at devnull (faked here: the test's own stdout must stay)
+    import os
+
+    from vbictl.cli import straightedge
+
+    def leaves(args):
+        raise BrokenPipeError(32, "Broken pipe")
+
+    redirected = []
+    monkeypatch.setattr(straightedge, "run", leaves)
+    monkeypatch.setattr(os, "dup2", lambda fd, fd2: redirected.append(fd2))
+    monkeypatch.setattr(os, "open", lambda *a: -1)
+    assert cli.main(["straightedge", "x.csv"]) == 141
+    assert capsys.readouterr().err == ""

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import re
 import sys
 
@@ -44,6 +45,15 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
+    except BrokenPipeError:
+        # the reader left (`vbictl straightedge f.csv | head`): not bad input, and nothing
+        # more to say; stdout pointed at devnull so that the interpreter's final flush
+        # does not raise again (Python docs, "Note on SIGPIPE")
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):  # a stdout that is no file (a notebook)
+            pass
+        return 141  # 128 + SIGPIPE, what a shell reports for a reader that left
     except (ValueError, TypeError, OSError) as exc:
         if isinstance(exc, ParameterError):  # advice in options, not library keywords
             exc = exc.reworded(**OPTION_NAMES)
