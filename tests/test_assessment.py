@@ -474,6 +474,48 @@ def test_initial_state_option(tmp_path, capsys):
     assert exc.value.code == 2 and "--initial" in capsys.readouterr().err
 
 
+def test_si_report_speaks_si_throughout(tmp_path, capsys):
+    # --units SI once gave an SI report whose conclusion (and the printed summary) read mph,
+    # in/mi, ft^3 per ft and in: now every sentence is in the units asked, the US default
+    # unchanged
+    from vbictl.units import kmh
+
+    # 3 in spacing: the specification grinds' programs a ninth of 1 in's (22 s there)
+    road = vb.iso8608_profile(260 * ft, 3 * inch, road_class="C", seed=1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", vb.LiftOffWarning)
+        a = vb.assess(road, examples.notes_bridge_140ft(), {"truck": examples.notes_test_truck()},
+                      [50 * mph, 60 * mph], bridge_grinding=False)
+    w, t = a.worst, a.tracks[0]
+    si, us = a.conclusion("SI"), a.conclusion()
+    assert f"at {w['speed'] / kmh:.0f} km/h on" in si[0] and f"at {w['speed_mph']:.0f} mph" in us[0]
+    assert f"IRI {t.iri.value:.2f} m/km over the profile" in si[1]
+    assert f"IRI {t.iri.value * 63.36:.0f} in/mi over the profile" in us[1]
+    rec = a.recommendation()
+    material = [line for line in si if "of lane width" in line]
+    assert material and f"removing {rec['volume']:.3g} m^3 per m of lane width (deepest cut " \
+        f"{rec['max_depth'] * 1e3:.2f} mm" in material[0]
+    assert not any(" mph" in line or "in/mi" in line or "ft^3" in line for line in si)
+    text = a.summary("SI")
+    assert "speed km/h" in text and "max defl mm" in text and "max force kN" in text
+    assert "m^3/m" in text and "bridge    42.672 m, f1" in text
+    assert a.summary() == a.summary("US") and "speed mph" in a.summary()
+    d = a.to_dict(units="SI")
+    assert d["conclusion"] == si and d["conclusion_units"] == "SI"
+    paths = a.write_report(tmp_path / "si", units="SI")
+    page = (paths["report.html"]).read_text()
+    assert "Units: SI" in page and "km/h on" in page and "42.672 m" in page
+    assert json.loads(paths["summary.json"].read_text())["conclusion"] == si
+    # the command line prints its summary in the report's units
+    csv = tmp_path / "road.csv"
+    vb.write_profile_csv(csv, road)
+    rc, out, _ = _run(["assess", str(csv), "--span", "140ft", "--frequency", "3Hz", "--mass",
+                       "2000slinch", "--speeds", "50mph", "--vehicle", "test-truck",
+                       "--no-remedies", "--units", "SI", "--out", str(tmp_path / "cli")], capsys)
+    assert rc == 0 and "speed km/h" in out and "80.5 km/h" not in out.split("speeds")[0]
+    assert "speeds    80.5 to 80.5 km/h" in out
+
+
 def test_assessment_api_without_remedies():
     road = vb.iso8608_profile(260 * ft, 1 * inch, road_class="A", seed=5)
     with warnings.catch_warnings():

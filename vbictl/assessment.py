@@ -57,7 +57,7 @@ import numpy as np
 
 from . import _validation as check
 from ._crossing import check_start
-from ._format import span_text, spec_label
+from ._format import DisplayUnits, span_text, spec_label
 from ._validation import ParameterError, literal
 from .bridges import STATIC_CONVENTIONS, Bridge
 from .metrics import AASHTO_IM, DAF_SENSES, static_reference
@@ -74,7 +74,7 @@ from .profiles import (
 from .profiles.grinding import DEFAULT_MACHINE, GrindingInfeasible, GrindingMachine
 from .remedies import grind_for_bridge, named_vehicles
 from .simulate import LiftOffWarning, batch_crossings
-from .units import DIMENSIONS, ft, inch, mile, mph, parse_quantity, slinch
+from .units import DIMENSIONS, ft, inch, kmh, mile, mph, parse_quantity, slinch
 from .units import g as _g
 from .vehicles import GoldenCar, SprungMass, Vehicle
 
@@ -117,7 +117,8 @@ def builtin_vehicles() -> dict[str, Vehicle]:
       but do not state its mass; 200 slinch makes the two equally heavy bodies);
     * ``truck-2.8hz``: 200 slinch, 2.8 Hz, 20 % -- the model-comparison study;
     * ``truck-10.5hz``: 200 slinch, 879292 lb/in, 2652.23 lbf s/in -- the 40 ft
-      span study;
+      span study, as its script states it (``kt = 879292``; the FE runs' own vehicle 1,
+      :func:`vbictl.examples.notes_fe_vehicle`, has 879 290 in the source's tables);
     * ``benchmark-truck``: 100 kip, 10 kip/ft, 100 % damping -- the benchmarking.
 
     Examples
@@ -554,19 +555,22 @@ class Assessment:
             best["verdict"] = "closest"
         return {k: _plain(v) for k, v in best.items()}
 
-    def conclusion(self) -> list[str]:
-        """A short plain-language conclusion, one sentence per item."""
+    def conclusion(self, units: str = "US") -> list[str]:
+        """A short plain-language conclusion, one sentence per item, in ``units`` ("US": mph,
+        in/mi, ft³ per ft, in; "SI": km/h, m/km, m³ per m, mm)."""
+        u = DisplayUnits.of(units)
         w = self.worst
         lines = [
             f"Worst case: DAF {w['daf']:.2f} (IM {100 * w['im']:.0f} %) for {w['vehicle']} at "
-            f"{w['speed_mph']:.0f} mph on {w['track']}, which "
+            f"{u.show('speed', w['speed'], '.0f')} on {w['track']}, which "
             + ("EXCEEDS" if self.exceeds_aashto else "is within")
             + f" AASHTO's {100 * AASHTO_IM:.0f} % dynamic load allowance."]
         for t in self.tracks:
             on_bridge = t.sections.get("bridge")
-            text = f"{t.name}: IRI {t.iri.value * 63.36:.0f} in/mi over the profile"
+            iri = (".0f" if u.system == "US" else ".2f")  # in/mi are 63 times m/km
+            text = f"{t.name}: IRI {u.show('iri', t.iri.value, iri)} over the profile"
             if on_bridge is not None:
-                text += f", {on_bridge * 63.36:.0f} in/mi on the span"
+                text += f", {u.show('iri', on_bridge, iri)} on the span"
             failed = [spec_label(c.length, c.tolerance) for c in t.straightedge if not c.passed]
             text += ("; it fails the " + " and ".join(failed) + " straightedge specification"
                      + ("s" if len(failed) > 1 else "") if failed
@@ -576,7 +580,7 @@ class Assessment:
         for t in self.tracks:
             if not t.remedies:
                 continue
-            lines += self._recommendation_lines(t, table[table["track"] == t.name])
+            lines += self._recommendation_lines(t, table[table["track"] == t.name], u)
         n_lift = int(self.crossings["lift_off"].sum())
         if n_lift:
             lines.append(
@@ -589,15 +593,17 @@ class Assessment:
             "can amplify very differently, because where the features lie matters.")
         return lines
 
-    def _recommendation_lines(self, t, sub) -> list[str]:
+    def _recommendation_lines(self, t, sub, u) -> list[str]:
         rec = self.recommendation(t.name)
         base = sub.iloc[0]["worst_daf"]
         out = []
+        volume = u.volume[0].split("/")  # "ft³/ft": ft^3 per ft of lane width
+        per_width = f"{u.ascii('volume').split('/')[0]} per {volume[1]}"
 
         def material(row):
             passes = "" if row["passes"] is None else f", {row['passes']} pass(es)"
-            return (f"removing {row['volume'] / ft**2:.3g} ft^3 per ft of lane width (deepest "
-                    f"cut {row['max_depth'] / inch:.2f} in{passes})")
+            return (f"removing {row['volume'] / u.volume[1]:.3g} {per_width} of lane width "
+                    f"(deepest cut {u.show('elevation', row['max_depth'], '.2f')}{passes})")
 
         def specs(row):
             missed = [k[len("meets "):] for k in sub.columns
@@ -617,7 +623,8 @@ class Assessment:
             if not cheaper.empty:
                 c = cheaper.sort_values("volume").iloc[0]
                 out.append(f"{t.name}: {c['remedy']} meets the target with less material "
-                           f"({c['volume'] / ft**2:.3g} ft^3 per ft) but leaves the surface out "
+                           f"({c['volume'] / u.volume[1]:.3g} {per_width}) but leaves the "
+                           "surface out "
                            "of specification.")
         else:
             out.append(f"{t.name}: no remedy brings the worst DAF under the target "
@@ -632,10 +639,12 @@ class Assessment:
         return out
 
     # -- export --------------------------------------------------------------------
-    def to_dict(self) -> dict:
+    def to_dict(self, units: str = "US") -> dict:
         """Every number of the report as plain (JSON-serialisable) Python values, SI units.
 
-        Keys name their unit where it is not SI-obvious (``_m_per_km``, ``_mph``).
+        Keys name their unit where it is not SI-obvious (``_m_per_km``, ``_mph``). The
+        ``conclusion`` sentences are in ``units`` ("US" or "SI", as the report's), which
+        ``conclusion_units`` records.
         """
         d = {
             "units": "SI (m, kg, N, s, Hz; PSD m^3; volumes m^3 per m width) unless a key says",
@@ -655,35 +664,40 @@ class Assessment:
             "crossings": _records(self.crossings),
             "remedy_crossings": _records(self.remedy_crossings),
             "warnings": list(self.warnings),
-            "conclusion": self.conclusion(),
+            "conclusion": self.conclusion(units),
+            "conclusion_units": units,
         }
         return _plain(d)
 
-    def summary(self) -> str:
-        """The printed summary (US customary units)."""
-        from .units import lbf
-
+    def summary(self, units: str = "US") -> str:
+        """The printed summary, in ``units``: "US" (ft, in, mph, lbf, in/mi; default) or
+        "SI" (m, mm, km/h, kN, m/km), as the report's ``units``."""
+        u = DisplayUnits.of(units)
+        (L, lu), (E, eu), (V, vu), (F, fu) = u.length, u.elevation, u.speed, u.force
+        iri_unit, iri_size = u.iri
+        vol = u.ascii("volume")
         b = self.bridge
-        out = [(f"bridge    {span_text(b)}, f1 = {b.frequencies[0]:.3f} Hz, "
-               f"{b.n_modes} mode(s); approach {self.bridge_start / ft:g} ft"),
+        out = [(f"bridge    {span_text(b, units)}, f1 = {b.frequencies[0]:.3f} Hz, "
+               f"{b.n_modes} mode(s); approach {self.bridge_start / lu:g} {L}"),
                f"vehicles  {', '.join(self.vehicles)}",
-               (f"speeds    {self.speeds.min() / mph:.1f} to {self.speeds.max() / mph:.1f} mph "
+               (f"speeds    {self.speeds.min() / vu:.1f} to {self.speeds.max() / vu:.1f} {V} "
                f"({self.speeds.size} speeds); DAF static reference '{self.static}'")]
         for t in self.tracks:
-            out += ["", (f"track {t.name}: {t.profile.length / ft:.1f} ft, dx = "
-                    f"{t.profile.dx / inch:.4g} in")]
-            parts = "".join(f", {k} {v * 63.36:.1f}" for k, v in t.sections.items()
-                            if v is not None)
-            out.append(f"  IRI {t.iri.value * 63.36:.1f} in/mi overall{parts}; "
-                       f"{t.iri.describe_segments(ft, 'ft')}")
+            out += ["", (f"track {t.name}: {t.profile.length / lu:.1f} {L}, dx = "
+                    f"{t.profile.dx / eu:.4g} {E}")]
+            parts = "".join(f", {k} {v / iri_size:.{1 if u.system == 'US' else 2}f}"
+                            for k, v in t.sections.items() if v is not None)
+            out.append(f"  IRI {t.iri.value / iri_size:.{1 if u.system == 'US' else 2}f} "
+                       f"{iri_unit} overall{parts}; {t.iri.describe_segments(lu, L)}")
             ci = t.continuous_iri
             k = int(ci["iri"].idxmax())
-            out.append(f"  continuous IRI ({self.settings['continuous_iri_base'] / ft:g} ft) max "
-                       f"{ci['iri'][k] * 63.36:.0f} in/mi at {ci['station'][k] / ft:.1f} ft")
+            out.append(f"  continuous IRI ({self.settings['continuous_iri_base'] / lu:g} {L}) "
+                       f"max {u.show('iri', ci['iri'][k], '.0f' if u.system == 'US' else '.2f')}"
+                       f" at {ci['station'][k] / lu:.1f} {L}")
             for c in t.straightedge:
                 verdict = "pass" if c.passed else f"FAIL, {len(c.violations)} violation(s)"
                 out.append(f"  straightedge {spec_label(c.length, c.tolerance)}: {verdict}, "
-                           f"max |deviation| {c.max_deviation / inch:.3f} in")
+                           f"max |deviation| {c.max_deviation / eu:.3f} {E}")
             if t.iso_fit is not None:
                 out.append(f"  ISO 8608: Gd(n0) = {t.iso_fit.gd0 * 1e6:.3g}e-6 m^3, w = "
                            f"{t.iso_fit.waviness:.2f}, "
@@ -693,37 +707,43 @@ class Assessment:
                 out.append(f"  ISO 8608 fit: not available ({t.iso_fit_error})")
             cr = t.critical
             p50 = cr["psd_at_notes_speed"]
-            out.append(f"  critical wavelengths {cr['wavelength_min'] / ft:.1f} to "
-                       f"{cr['wavelength_max'] / ft:.1f} ft; PSD at n = f1/50 mph: "
+            out.append(f"  critical wavelengths {cr['wavelength_min'] / lu:.1f} to "
+                       f"{cr['wavelength_max'] / lu:.1f} {L}; PSD at n = f1/50 mph: "
                        + (f"{p50 * 1e6:.3g}e-6 m^3" if p50 is not None else "n/a"))
-        out += ["", (f"{'vehicle':<16}{'speed mph':>10}{'DAF':>7}{'IM %':>7}{'max defl in':>13}"
-                    f"{'max force lbf':>15}{'lift-off':>10}")]
+        speed_col, defl_col, force_col = f"speed {V}", f"max defl {E}", f"max force {F}"
+        out += ["", (f"{'vehicle':<16}{speed_col:>10}{'DAF':>7}{'IM %':>7}{defl_col:>13}"
+                    f"{force_col:>15}{'lift-off':>10}")]
         for _, r in self.crossings.iterrows():
             prefix = r["vehicle"] if len(self.tracks) == 1 else f"{r['track']}:{r['vehicle']}"
-            out.append(f"{prefix:<16}{r['speed_mph']:>10.1f}{r['daf']:>7.3f}"
-                       f"{100 * r['im']:>7.1f}{r['max_displacement'] / inch:>13.4f}"
-                       f"{r['max_contact_force'] / lbf:>15.0f}"
+            out.append(f"{prefix:<16}{r['speed'] / vu:>10.1f}{r['daf']:>7.3f}"
+                       f"{100 * r['im']:>7.1f}{r['max_displacement'] / eu:>13.4f}"
+                       f"{r['max_contact_force'] / fu:>15.{0 if u.system == 'US' else 1}f}"
                        f"{'yes' if r['lift_off'] else 'no':>10}")
         if any(t.remedies for t in self.tracks):
             table = self.remedy_table()
-            out += ["", (f"{'rank':<5}{'remedy':<40}{'worst DAF':>10}{'specs':>6}{'ft^3/ft':>9}"
-                         f"{'max cut in':>11}{'passes':>7}{'stretch IRI':>12}")]
+            cut_col = f"max cut {E}"
+            out += ["", (f"{'rank':<5}{'remedy':<40}{'worst DAF':>10}{'specs':>6}{vol:>9}"
+                         f"{cut_col:>11}{'passes':>7}{'stretch IRI':>12}")]
             for _, r in table.iterrows():
                 label = r["remedy"] if len(self.tracks) == 1 else f"{r['track']}: {r['remedy']}"
                 rank = "-" if _isna(r["rank"]) else str(int(r["rank"]))
                 passes = "" if _isna(r["passes"]) else str(int(r["passes"]))
                 out.append(f"{rank:<5}{label:<40}{r['worst_daf']:>10.3f}"
-                           f"{'yes' if r['meets_specs'] else 'no':>6}{r['volume'] / ft**2:>9.3g}"
-                           f"{r['max_depth'] / inch:>11.3f}{passes:>7}{r['iri'] * 63.36:>12.0f}")
+                           f"{'yes' if r['meets_specs'] else 'no':>6}"
+                           f"{r['volume'] / u.volume[1]:>9.3g}{r['max_depth'] / eu:>11.3f}"
+                           f"{passes:>7}"
+                           f"{r['iri'] / iri_size:>12.{0 if u.system == 'US' else 2}f}")
             out.append(f"(rank: DAF under {self.target:.2f} first, then every specification met, "
                        "then the least material; - = a diagnostic, not a remedy)")
             stretches = "; ".join(
                 ("" if len(self.tracks) == 1 else f"{t.name} ")
-                + f"{t.stretch.start / ft:.0f} to {t.stretch.end / ft:.0f} ft" for t in self.tracks)
-            out.append(f"(stretch IRI: in/mi over the stretch the vehicle crosses, {stretches}, "
-                       "where the remedies apply; the track's IRI above is its whole profile's)")
+                + f"{t.stretch.start / lu:.0f} to {t.stretch.end / lu:.0f} {L}"
+                for t in self.tracks)
+            out.append(f"(stretch IRI: {iri_unit} over the stretch the vehicle crosses, "
+                       f"{stretches}, where the remedies apply; the track's IRI above is its "
+                       "whole profile's)")
         out += [""] + [f"warning: {w}" for w in self.warnings]
-        out += [f"- {line}" for line in self.conclusion()]
+        out += [f"- {line}" for line in self.conclusion(units)]
         return "\n".join(out).replace("\n\n\n", "\n\n")
 
     def write_report(self, out: str | os.PathLike, **kwargs):
@@ -971,8 +991,10 @@ def _lift_off_line(lifted, total) -> str:
         groups.setdefault(label, {}).setdefault(vehicle, []).append(speed)
     parts = []
     for label, by_vehicle in groups.items():
+        # both unit systems: the warnings are one text for the US and the SI report
         parts.append(f"{label}: " + ", ".join(
-            f"{veh} at {', '.join(f'{s:.0f}' for s in speeds)} mph"
+            f"{veh} at {', '.join(f'{s:.0f}' for s in speeds)} mph "
+            f"({', '.join(f'{s * mph / kmh:.0f}' for s in speeds)} km/h)"
             for veh, speeds in by_vehicle.items()))
     return (f"wheel lift-off in {len(lifted)} of {total} crossings ({'; '.join(parts)}); the "
             "linear model keeps the wheel on the road, so results after lift-off are not "

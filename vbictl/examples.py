@@ -187,6 +187,8 @@ NOTES_140FT = {
 }
 
 #: The notes' FE vehicles (fe-models.md): 200 slinch sprung masses, (k lb/in, c lb s/in).
+#: Vehicle 1 is the source's 879 290 lb/in; the notes' 40 ft script writes kt = 879292,
+#: which the built-in "truck-10.5hz" keeps (2e-6 apart: both as their sources give them).
 _FE_VEHICLES = {1: (879290, 2652.23), 2: (161500, 1136.67), 3: (49846, 631.48),
                 4: (61902.2, 1407.43)}
 

@@ -135,8 +135,8 @@ def register(subparsers) -> None:
                         "AASHTO's 33 %%)")
     add_machine_arguments(r)
     p.add_argument("--units", choices=("US", "SI"), default="US",
-                   help="units of the report, figures and CSV files (default US: ft, in, mph, "
-                        "lbf, in/mi)")
+                   help="units of the printed summary, the report, figures and CSV files "
+                        "(default US: ft, in, mph, lbf, in/mi; SI: m, mm, km/h, kN, m/km)")
     p.add_argument("--out", default="vbictl-assess", metavar="DIR",
                    help="report folder (default %(default)s)")
     p.set_defaults(func=run)
@@ -323,7 +323,7 @@ def run(args) -> int:
                         vehicle_start=quantity(args.start, "--start", "length"),
                         start=args.initial,
                         show_progress=None)
-    print(result.summary())
+    print(result.summary(args.units))
     paths = result.write_report(Path(args.out), units=args.units)
     print(f"\nreport: {paths['report.html']}")
     return 0

@@ -11,52 +11,18 @@ from __future__ import annotations
 import base64
 import html
 import json
-from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .._format import DisplayUnits as _Units
 from .._format import span_text, spec_label
 from ..metrics import AASHTO_IM
-from ..units import ft, inch, kmh, lbf, mph, slinch
+from ..units import slinch
 from ._profiles import ground_panels
 
 __all__ = ["assessment_figures", "write_assessment_report"]
-
-_IN_PER_MI = 63.36  # 1 m/km in in/mi
-
-
-@dataclass(frozen=True)
-class _Units:
-    """Display units: ``(name, size in SI)`` per quantity; a value shows as ``si / size``."""
-
-    system: str
-    length: tuple
-    elevation: tuple
-    speed: tuple
-    force: tuple
-    iri: tuple
-    volume: tuple
-    spatial: tuple
-    psd: tuple
-
-    @classmethod
-    def of(cls, system: str) -> _Units:
-        if system == "US":
-            return cls("US", ("ft", ft), ("in", inch), ("mph", mph), ("lbf", lbf),
-                       ("in/mi", 1 / _IN_PER_MI), ("ft³/ft", ft ** 2), ("cycles/ft", 1 / ft),
-                       ("in²·ft", inch ** 2 * ft))
-        if system == "SI":
-            return cls("SI", ("m", 1.0), ("mm", 1e-3), ("km/h", kmh), ("kN", 1e3),
-                       ("m/km", 1.0), ("m³/m", 1.0), ("cycles/m", 1.0), ("m³", 1.0))
-        raise ValueError(f"units must be 'US' or 'SI', got {system!r}")
-
-    def ascii(self, quantity: str) -> str:
-        """The unit name for a CSV header (plain ASCII)."""
-        return (getattr(self, quantity)[0].replace("³", "^3").replace("²", "^2")
-                .replace("·", " "))
-
 
 # --------------------------------------------------------------------------- figures
 def _profile_figure(a, t, u):
@@ -467,14 +433,14 @@ def _html(a, pngs, u) -> str:
         "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
         "<title>vbictl assess report</title>", f"<style>{_CSS}</style></head><body>",
         "<h1>Bridge dynamic amplification from a road profile</h1>",
-        (f"<p>vbictl assess: bridge {e(type(b).__name__)}, {span_text(b)}, "
+        (f"<p>vbictl assess: bridge {e(type(b).__name__)}, {span_text(b, u.system)}, "
          f"f<sub>1</sub> = {b.frequencies[0]:.3f} Hz, {b.n_modes} mode(s), damping "
          f"{100 * float(b.damping_ratio[0]):g} %; approach {a.bridge_start / u.length[1]:.4g} "
          f"{u.length[0]}; vehicles {e(', '.join(a.vehicles))}; speeds "
          f"{a.speeds.min() / vu:.0f} to {a.speeds.max() / vu:.0f} {V} ({a.speeds.size}). "
          f"Units: {u.system}.</p>"),
         "<h2>Conclusion</h2><div class='conclusion'><ul>"
-        + "".join(f"<li>{e(line)}</li>" for line in a.conclusion()) + "</ul></div>",
+        + "".join(f"<li>{e(line)}</li>" for line in a.conclusion(u.system)) + "</ul></div>",
     ]
     if a.warnings:
         parts.append("<div class='warn'><b>Warnings</b><ul>"
@@ -569,7 +535,7 @@ def write_assessment_report(assessment, out, *, dpi: int = 110, units: str = "US
         pngs[name] = buf.getvalue()
     files = {name: png for name, png in pngs.items()}
     files.update({
-        "summary.json": json.dumps(assessment.to_dict(), indent=1, allow_nan=False),
+        "summary.json": json.dumps(assessment.to_dict(units=units), indent=1, allow_nan=False),
         "crossings.csv": _crossing_table(assessment.crossings, u).to_csv(index=False),
         "remedy_crossings.csv": _crossing_table(assessment.remedy_crossings, u).to_csv(
             index=False),
