@@ -59,6 +59,30 @@ def test_the_conventions(case):
         assert crawl("rest") >= 0.5 * w_static
 
 
+def test_the_slope_start_reads_the_interval_ahead_on_a_shifted_road(case):
+    # r'(0+): a road shifted back by whole samples puts station 0 on a sample, and
+    # (0 - start) / dx rounded to just below it (1559.9999999999998 for 39.624 m at 1 in):
+    # the start took the slope of the interval behind the vehicle, which the first step no
+    # longer reads -- a Monte Carlo over offsets read 11 % off a body acceleration
+    bridge, truck, _ = case
+    x = np.arange(0.0, 100.0, inch)
+    road = vb.Profile(1e-3 * np.sin(2 * np.pi * x / 3.1) + 2e-4 * np.sin(2 * np.pi * x / 0.7),
+                      dx=inch)
+    checked = 0
+    for m in (1, 37, 1560, 2001):
+        offset = m * inch
+        shifted = road.shift(-offset)
+        checked += bool(np.floor((0.0 - shifted.start) / inch) != m)  # rounds below
+        ahead = road.slope_at(offset + 0.5 * inch)  # the interval [offset, offset + dx]
+        got = vb.start_state(bridge, truck, shifted, SPEED)
+        assert got[3] == pytest.approx(SPEED * ahead, rel=1e-9)
+        batch = vb.batch_crossings(bridge, truck, [shifted, road.shift(-(m + 1) * inch)],
+                                   [SPEED, SPEED], bridge_start=20.0)
+        one = vb.crossing_response(bridge, truck, shifted, SPEED, bridge_start=20.0)
+        assert batch["max_contact_force"][0] == pytest.approx(one.max_contact_force, rel=1e-6)
+    assert checked >= 1  # the case is there: some station 0 rounds below its sample
+
+
 def test_a_span_behind_the_start_is_refused(case):
     bridge, truck, _ = case
     # the span [-L - 1, -1] m lies behind station 0, where the vehicle starts: it was a
@@ -279,7 +303,7 @@ def test_a_batch_makes_its_members_starts_together_with_each_ones_bits(case, sta
     bridge_start = 6.0 if start == "equilibrium" else 0.0  # on the span: a deflection
     for vehicle in vehicles:
         contact = _crossing.StartContact.of(bridge, vehicle, bridge_start)
-        r0, g0 = _crossing.member_tables(roads, np.array([0.0]), contact.axles)
+        r0, g0 = _crossing.start_tables(roads, contact.axles)
         lm = vehicle.linear_model()
         speeds = SPEED * np.array([1.0, 1.5, 0.7, 1.0])  # a sweep's: one a road
         for speed in (SPEED, speeds[:, None]):

@@ -37,7 +37,7 @@ __all__ = ["START_CONVENTIONS", "StartContact", "as_profile", "axle_layout", "br
            "check_coverage", "check_models", "check_shared_geometry", "check_size",
            "check_start", "contact_kinematics", "geometry", "left_limits", "member_tables",
            "memory_limit", "position_grid", "profile_tables", "signal_labels",
-           "stage_positions", "start_vector", "travel_end"]
+           "stage_positions", "start_tables", "start_vector", "travel_end"]
 
 
 # --------------------------------------------------------------------------- kinematics
@@ -397,10 +397,35 @@ def check_start(start, *, batch: bool = False):
     return arr
 
 
+#: How far past the start the start's road rate is read, in sample spacings: the slope
+#: ahead of each axle, ``r'(0+)``, as the first step's first stage reads it, whatever the
+#: rounding of the station. A road shifted by whole samples puts station 0 on a sample,
+#: and ``(0 - start) / dx`` can round to just below it: the slope of the interval behind
+#: the vehicle was read (a Monte Carlo over offsets: 11 % off a sample's largest body
+#: acceleration with the default "slope" start).
+START_SLOPE_REACH = 1e-9
+
+
+def _start_reach(profiles) -> np.ndarray:
+    """The front-axle travel at which the start's rates are read (:data:`START_SLOPE_REACH`
+    of the finest spacing)."""
+    dx = [p.dx for p in profiles if p is not None]
+    return np.array([START_SLOPE_REACH * (min(dx) if dx else 1.0)])
+
+
+def start_tables(profiles, axles, backend="numpy"):
+    """``(r, g)``, ``(1, members, na)``: :func:`member_tables` at the start, each axle's
+    elevation at front-axle travel 0 and its rate ahead of it (:data:`START_SLOPE_REACH`)."""
+    r, _ = member_tables(profiles, np.array([0.0]), axles, backend=backend)
+    _, g = member_tables(profiles, _start_reach(profiles), axles, backend=backend)
+    return r, g
+
+
 def start_vector(bridge, vehicle, profile, speed, bridge_start, initial_state,
                    start="slope"):
     contact = StartContact.of(bridge, vehicle, bridge_start)
-    r, g = profile_tables(profile, np.array([0.0]), contact.axles)
+    r, _ = profile_tables(profile, np.array([0.0]), contact.axles)
+    _, g = profile_tables(profile, _start_reach([profile]), contact.axles)
     lm = vehicle.linear_model()
     return contact.state(vehicle, lm.A.shape[0], r[0], g[0], speed, initial_state, start,
                          bridge.modal_stiffness, lm.static_load)

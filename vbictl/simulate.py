@@ -48,6 +48,7 @@ from ._crossing import (
     profile_tables,
     road_samples,
     signal_labels,
+    start_tables,
     start_vector,
     travel_end,
 )
@@ -1122,7 +1123,7 @@ def batch_crossings(bridges: Bridge | Sequence[Bridge], vehicles: Vehicle | Sequ
     contact = StartContact.of(ref_b, ref_v, bridge_start)
     if initial_states is None:
         _warn_start_on_span(contact, ref_b, bridge_start, start, stacklevel=2)
-    r0, g0 = member_tables(distinct, np.array([0.0]), contact.axles)  # (1, members, na)
+    r0, g0 = start_tables(distinct, contact.axles)  # (1, members, na)
     road0 = {id(p): i for i, p in enumerate(distinct)}
     if initial_states is None:
         rows = [None] * B
