@@ -43,7 +43,9 @@ iri       ``vbictl.iri`` samples per second (the whole call) against ``numpy.cop
           backend.
 studies   ``monte_carlo`` of the notes' truck and 140 ft bridge over ISO 8608 profiles of a
           given IRI, a new realisation per sample (2,048 samples; ``--quick`` 512), CPU
-          time per crossing end to end against the engine alone on the same batches.
+          time per crossing end to end against the engine alone on the same batches;
+          the same over offsets of one road (the notes' "profile position" study, no
+          synthesis); and a sweep on one road.
 memory    peak resident memory of a 10^6-crossing summary-only run in chunks of 10^4
           (a child process, so earlier rows do not count).
 dask      ``vbictl.sweep`` of 32,768 cells on a 2-worker dask ``LocalCluster`` against 1
@@ -574,25 +576,35 @@ def bench_studies(quick):
                 accuracy=f"end to end, CPU; engine + synthesis {n / (c_eng + c_syn):.0f}/s "
                          f"({(c_eng + c_syn) / c_mc:.2f}x)",
                 target="within 1.3x of the engine", met=c_mc <= 1.3 * c_eng)]
+    def against_engine(what, count, call):
+        """A row: ``call`` end to end against the engine alone on its own problems."""
+        problems.clear()
+        _engine.run = spy
+        try:
+            call()  # the engine's problems, to rerun alone
+        finally:
+            _engine.run = original
+        c_all, c_eng = alternated(call, lambda: [original(p, **kw) for p, kw in problems])
+        return row(name=f"studies: {what.format(steps=problems[0][0].h.size)}",
+                   baseline=f"engine alone {count / c_eng:.0f}/s", vbictl=f"{count / c_all:.0f}/s",
+                   ratio=c_eng / c_all, accuracy=f"end to end, CPU ({c_all / c_eng:.2f}x)",
+                   target="within 1.3x of the engine", met=c_all <= 1.3 * c_eng)
+
+    # the notes' "profile position" study: one road, each sample shifted by a random whole
+    # number of samples (vary="offset"): no synthesis, so the engine is the floor
+    offsets = studies.Scenario(iri=120.0, max_offset=60.0)
+    by_offset = {"vary": ("offset",), "offset_range": (0.0, 60.0)}
+    studies.monte_carlo(8, offsets, seed=0, **by_offset)
+    rows.append(against_engine(f"monte_carlo {n} x {{steps}} steps over offsets, one road", n,
+                               lambda: studies.monte_carlo(n, offsets, seed=1, **by_offset)))
     # a sweep: bridge frequency x vehicle mass x speed on one realisation of the road
     side = 8 if quick else 16
     grid = {"bridge_frequency": np.linspace(2.0, 6.0, side),
             "vehicle_mass": np.linspace(5e3, 4e4, side), "speed": np.linspace(12.0, 30.0, 8)}
     cells = side * side * 8
     studies.sweep({k: v[:2] for k, v in grid.items()}, scenario, show_progress=False)
-    problems.clear()
-    _engine.run = spy
-    try:
-        studies.sweep(grid, scenario, show_progress=False)
-    finally:
-        _engine.run = original
-    c_sw, c_eng = alternated(lambda: studies.sweep(grid, scenario, show_progress=False),
-                             lambda: [original(p, **kw) for p, kw in problems])
-    rows.append(row(name=f"studies: sweep of {cells} cells x {problems[0][0].h.size} steps, "
-                         "one road",
-                    baseline=f"engine alone {cells / c_eng:.0f}/s", vbictl=f"{cells / c_sw:.0f}/s",
-                    ratio=c_eng / c_sw, accuracy=f"end to end, CPU ({c_sw / c_eng:.2f}x)",
-                    target="within 1.3x of the engine", met=c_sw <= 1.3 * c_eng))
+    rows.append(against_engine(f"sweep of {cells} cells x {{steps}} steps, one road", cells,
+                               lambda: studies.sweep(grid, scenario, show_progress=False)))
     return rows
 
 

@@ -6,8 +6,17 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from vbictl import (Profile, cli, continuous_iri, iri, mri, read_erd, read_profile_csv,
-                    write_erd, write_profile_csv)
+from vbictl import (
+    Profile,
+    cli,
+    continuous_iri,
+    iri,
+    mri,
+    read_erd,
+    read_profile_csv,
+    write_erd,
+    write_profile_csv,
+)
 from vbictl.units import ft, mile
 
 

@@ -460,7 +460,8 @@ def test_warmup_fills_the_cache_a_later_process_runs_from(tmp_path):
            "from vbictl import _crossing, _jit, _tables_numba\n"
            "assert _jit.ready(_tables_numba.fill,\n"
            "                  _jit.signature(_tables_numba.fill, _tables_numba.dummy_args()))\n"
-           "assert _crossing._compiled_fill('auto') is _tables_numba.fill\n")
+           "assert _crossing._compiled_fill('auto') is _tables_numba.fill\n"
+           "assert _crossing._compiled_fill('auto', shifted=True) is _tables_numba.fill_shifted\n")
     subprocess.run([sys.executable, "-c", use], env=env, check=True)
 
 

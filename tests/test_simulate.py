@@ -644,6 +644,20 @@ def test_member_tables_of_shared_grids_equal_each_members_own(backend):
         own_r, own_g = profile_tables(road._detached(), xs, axles)
         np.testing.assert_array_equal(r[:, :, i], own_r)
         np.testing.assert_array_equal(g[:, :, i], own_g)
+    # one road shifted (a Monte Carlo over offsets: a start each, the samples shared) is
+    # filled in one pass (fill_shifted with numba), each member's own lookup on its start
+    base = vb.iso8608_profile(60.0, 0.1, road_class="B", seed=4)
+    shifted = [vb.Profile._trusted(base.elevation, base.dx, base.start + -m * base.dx, None, {})
+               for m in (0, 3, 3, 17, 250)]
+    r, g = member_tables([*shifted, roads[0]], xs, axles, backend=backend)
+    for i, road in enumerate([*shifted, roads[0]]):
+        own_r, own_g = profile_tables(road, xs, axles)
+        np.testing.assert_array_equal(r[:, :, i], own_r)
+        np.testing.assert_array_equal(g[:, :, i], own_g)
+    # a start that leaves a stage point off its road: Profile's own words
+    late = vb.Profile._trusted(base.elevation, base.dx, 20.0, "late", {})
+    with pytest.raises(ValueError, match="elevation_at: station.* outside the profile late"):
+        member_tables([shifted[1], late], xs, axles, backend=backend)
 
 
 def test_spectral_radius_bound_is_a_bound_and_close_for_crossings():

@@ -286,9 +286,14 @@ def test_an_offset_shifts_a_fixed_profile_as_a_generated_one():
     assert mc["offset"].values.tolist() == pytest.approx(
         np.round(np.random.default_rng(2).uniform(0.0, 30.0, 3) / 0.1) * 0.1, abs=1e-12)
     for k in range(3):
-        one = vb.crossing_response(bridge, vehicle, FIXED_ROAD.shift(-float(mc["offset"][k])),
-                                   speed, bridge_start=start, dt=DT)
+        road = FIXED_ROAD.shift(-float(mc["offset"][k]))
+        one = vb.crossing_response(bridge, vehicle, road, speed, bridge_start=start, dt=DT)
         assert float(mc["daf"][k]) == pytest.approx(one.daf(), rel=1e-10)
+        # the stretches of the three grids are filtered together: each road's own values
+        assert float(mc["profile_iri"][k]) == pytest.approx(
+            vb.iri(road, start=0.0, over=(0.0, 28.0)).value, rel=1e-12)
+        assert float(mc["critical_power"][k]) == pytest.approx(vb.power_at(
+            road.slice(0.0, 28.0), spatial_frequency=bridge.frequencies[0] / speed), rel=1e-12)
     assert float(summarize(mc).loc["daf", "std"]) > 0
 
 
@@ -456,8 +461,9 @@ def test_the_crossed_iri_comes_from_the_scaling_run(monkeypatch):
     calls.clear()
     shifted = monte_carlo(3, s, vary=("phase", "offset"), offset_range=(1.0, 2.0), seed=2,
                           dt=DT)
-    # scaled in one run, then each shifted road (its own start) crossed in its own
-    assert calls == [[28.0], None, None, None]
+    # scaled in one run, then the shifted roads (a start each) crossed in one more: their
+    # stretches filtered together (one run a road was 1.1 ms a sample)
+    assert calls == [[28.0], None]
     k = 1
     road = s.build(realisation=int(shifted["realisation"][k]),
                    offset=float(shifted["offset"][k]), max_offset=2.0)[2]

@@ -212,10 +212,15 @@ def member_tables(profiles, xs, axles, backend="numpy"):
     for i, p in enumerate(profiles):
         if p is not None:  # a smooth road: zeros
             groups.setdefault((p.start, p.dx, len(p)), []).append(i)
-    ratio = np.broadcast_to(rho, xs.shape + rho.shape).reshape(-1)  # each point's axle's
+    # each point's axle's, a C array of its own: the compiled fills' one signature (a
+    # broadcast view is read-only, 'A' layout: a second compilation at the first call)
+    ratio = np.array(np.broadcast_to(rho, xs.shape + rho.shape).reshape(-1), dtype=float)
     r_rows, g_rows = r.reshape(-1, r.shape[-1]), g.reshape(-1, g.shape[-1])
     block = max(1, 2 ** 15 // max(1, len(profiles)))
     fill = _compiled_fill(backend) if groups else None
+    shifted = _compiled_fill(backend, shifted=True) if len(groups) > 1 else None
+    if shifted is not None:
+        groups = _fill_shifted(profiles, groups, xs, axles, ratio, shifted, r_rows, g_rows)
     for idx in groups.values():
         first = profiles[idx[0]]
         k, frac, k0, k1 = _stage_intervals(first, xs, axles)
@@ -292,19 +297,53 @@ def road_samples(profiles, xs, axles, backend="numpy") -> RoadSamples | None:
                        backend)
 
 
-def _compiled_fill(backend):
-    """:func:`vbictl._tables_numba.fill` when ``backend`` runs numba and, for ``"auto"``,
-    it is compiled (else it starts compiling in the background); None: fill with numpy."""
+def _compiled_fill(backend, shifted: bool = False):
+    """:func:`vbictl._tables_numba.fill` (``shifted``: ``fill_shifted``) when ``backend``
+    runs numba and, for ``"auto"``, it is compiled (else it starts compiling in the
+    background); None: fill with numpy."""
     from ._backend import numba_available
 
     if backend == "numpy" or not numba_available():
         return None
     from . import _jit, _tables_numba
 
-    if backend == "auto" and not _jit.ready_or_background(
-            _tables_numba.fill, _tables_numba.dummy_args(), _tables_numba.SPEC):
+    kernel, args = ((_tables_numba.fill_shifted, _tables_numba.dummy_shifted_args()) if shifted
+                    else (_tables_numba.fill, _tables_numba.dummy_args()))
+    if backend == "auto" and not _jit.ready_or_background(kernel, args, _tables_numba.SPEC):
         return None
-    return _tables_numba.fill
+    return kernel
+
+
+def _fill_shifted(profiles, groups, xs, axles, ratio, kernel, r_rows, g_rows) -> dict:
+    """Fill the tables of the members whose grids differ only in their start and whose
+    profiles share their samples (one road shifted, :meth:`vbictl.studies.Scenario`'s
+    offsets), each family of grids in one pass of ``kernel``
+    (:func:`vbictl._tables_numba.fill_shifted`); returns the groups left to fill."""
+    families: dict = {}
+    for key, idx in groups.items():
+        p = profiles[idx[0]]
+        families.setdefault((id(p.elevation), p.dx, len(p)), []).append(key)
+    off, rho = axles
+    x = None
+    for keys in families.values():
+        if len(keys) < 2:
+            continue
+        if x is None:  # the stage points' stations, as _stage_intervals looks them up
+            x = np.ascontiguousarray((rho * xs[..., None] - off).reshape(-1), dtype=float)
+            lo, hi = float(x.min()), float(x.max())
+        members = [i for key in keys for i in groups[key]]
+        for key in keys:  # each grid's coverage, with Profile._interval's words if short
+            p = profiles[groups[key][0]]
+            tol = 1e-9 * max(1.0, abs(p.end), abs(p.start))
+            if lo < p.start - tol or hi > p.end + tol:
+                p._interval(np.array([lo, hi]), "elevation_at")  # raises, naming the road
+        first = profiles[members[0]]
+        kernel(np.ascontiguousarray(first.elevation), x,
+               np.array([profiles[i].start for i in members]), float(first.dx), ratio,
+               np.asarray(members, dtype=np.int64), r_rows, g_rows)
+        for key in keys:
+            del groups[key]
+    return groups
 
 
 def memory_limit() -> int:

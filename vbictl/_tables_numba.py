@@ -44,6 +44,35 @@ def fill(elevations, k, frac, ratio, dx, columns, r, g):  # pragma: no cover - c
             g[p, columns[j]] = rise / dx * q
 
 
+@njit(cache=True, nogil=True)
+def fill_shifted(elevation, x, starts, dx, ratio, columns, r, g):  # pragma: no cover - compiled
+    """:func:`fill` for members that read one profile's samples ``elevation`` from starts
+    of their own (a Monte Carlo over offsets: the road shifted, its samples shared).
+
+    ``x`` ``(P,)``: each stage point's station; ``starts`` ``(G,)``: each member's first
+    station. A member's interval and fraction are :meth:`vbictl.Profile._interval`'s
+    arithmetic on its own start, ``u = (x - start) / dx``, ``k = floor(u)`` clipped to
+    the samples, ``frac = u - k``, then the values :func:`fill`'s: the tables each
+    member's own profile gives, without a lookup and a strided fill of its own (one
+    member at a time wrote a cache line a table entry: 340 us a sample).
+    """
+    last = elevation.shape[0] - 2
+    for p in range(x.shape[0]):
+        xp, q = x[p], ratio[p]
+        for j in range(starts.shape[0]):
+            u = (xp - starts[j]) / dx
+            k = int(np.floor(u))
+            if k < 0:
+                k = 0
+            elif k > last:
+                k = last
+            f = u - k
+            e0 = elevation[k]
+            rise = elevation[k + 1] - e0
+            r[p, columns[j]] = e0 + f * rise
+            g[p, columns[j]] = rise / dx * q
+
+
 def dummy_args():
     """Arguments of :func:`fill`'s one signature, the types ``member_tables`` passes: C
     arrays of float64 (``int64`` indices) and a float spacing."""
@@ -51,9 +80,19 @@ def dummy_args():
     return e, i, x, x, 1.0, i, np.zeros((1, 1)), np.zeros((1, 1))
 
 
+def dummy_shifted_args():
+    """Arguments of :func:`fill_shifted`'s one signature, as ``member_tables`` passes them:
+    the road's own (read-only) samples, C arrays of float64 and ``int64`` columns."""
+    e, i, x = np.zeros(2), np.zeros(1, dtype=np.int64), np.zeros(1)
+    e.setflags(write=False)
+    return e, x, x, 1.0, x, i, np.zeros((1, 1)), np.zeros((1, 1))
+
+
 def compile_spec(spec: dict | None = None) -> None:
-    """Compile :func:`fill` (or load it from numba's cache) for the tables' argument types."""
+    """Compile :func:`fill` and :func:`fill_shifted` (or load them from numba's cache) for
+    the tables' argument types."""
     fill(*dummy_args())
+    fill_shifted(*dummy_shifted_args())
 
 
 def common_specs() -> list[tuple[str, dict]]:

@@ -177,9 +177,12 @@ class Scenario:
     realisation : int
         Index of the random-phase draw.
     offset : float
-        Shift of the profile under the vehicle (m), >= 0: the profile's stations
-        move back by ``offset``. A shifted fixed profile must still cover the
-        crossing, its station 0 to the span's end.
+        Shift of the profile under the vehicle (m), >= 0: the crossed road's station
+        ``s`` is the profile's ``s + offset`` (``profile.shift(-offset)``; for a
+        whole number of samples up to ``max_offset``, the profile's samples from
+        ``offset`` on, on its own stations, so that every offset is one sample grid).
+        A shifted fixed profile must still cover the crossing, its station 0 to the
+        span's end.
     max_offset : float
         Generated profiles are long enough for shifts up to this (sweeps set it
         from their offsets); the length enters the random draw, so keep it equal
@@ -347,7 +350,7 @@ class Scenario:
                 offset = check.nonnegative("offset", p.offset)
                 if key is None:
                     _check_offset("offset", offset, road, p.approach, p.span)
-                road = road.shift(-offset)
+                road = _offset_road(road, offset, p.max_offset)
             roads.append(road)
         return roads
 
@@ -431,6 +434,29 @@ def _seed_words(*values: int):
 def _is_word(value: int) -> bool:
     """Whether numpy takes ``value`` as one uint32 word of a seed's entropy, itself."""
     return 0 <= value < 2**32
+
+
+def _offset_road(road: Profile, offset: float, max_offset: float) -> Profile:
+    """The road the vehicle crosses at ``offset``: ``road.shift(-offset)``, its station
+    ``s`` the road's ``s + offset``.
+
+    Where ``offset`` is a whole number of samples, at most ``max_offset`` (a Monte Carlo
+    over offsets draws them so), the road's own samples from ``offset`` on, on the road's
+    own stations, the whole samples of ``max_offset`` short of its end: every
+    offset of one road then is one sample grid, and a chunk's crossings read their
+    samples together -- one set of breakpoints, tables and filter runs, not one a
+    sample (a shifted grid each was 1.1 ms a sample, 14 times the engine). The samples
+    that move before the road's first station are not read: the crossing needs none
+    behind the road's start (the unshifted road has none there), nor beyond ``max_offset``
+    of its end (the shift by ``max_offset`` covers the crossing). Else the shifted road,
+    its samples shared, not copied."""
+    m, last = offset / road.dx, math.floor(max_offset / road.dx + 1e-9)
+    if abs(m - round(m)) < 1e-9 and round(m) <= last < len(road) - 1:
+        a, n = round(m), len(road) - last
+        return Profile._trusted(road.elevation[a:a + n], road.dx, road.start, road.name,
+                                dict(road.metadata))
+    return Profile._trusted(road.elevation, road.dx, road.start + -offset, road.name,
+                            dict(road.metadata))
 
 
 def _check_offset(name, offset, profile, approach, span) -> None:
@@ -550,24 +576,52 @@ def _run_chunk(scenario, cells, options) -> dict:
                 key = crossed[which] = (*which[:3],
                                         *_crossed_stretch(profile, start, bridge.length))
             ranges.setdefault(key, {}).setdefault(id(profile), (profile, []))[1].append(i)
-    for (_, _, _, lo, hi), distinct in ranges.items():
-        roads = [p for p, _ in distinct.values()]
-        known = [crossed_iri.get(id(p), (None, None, np.nan)) for p in roads]
-        values = np.array([v if q is p and span == (lo, hi) else np.nan
-                           for p, (q, span, v) in zip(roads, known)])
+    for lo, hi, distinct in _stretch_batches(ranges):
+        roads = [p for p, _, _, _ in distinct]
+        known = [crossed_iri.get(id(q), (None, None, np.nan)) for _, _, q, _ in distinct]
+        values = np.array([v if q is orig and span == own else np.nan
+                           for (_, _, orig, own), (q, span, v) in zip(distinct, known)])
         todo = np.flatnonzero(np.isnan(values))
         if todo.size:
             values[todo] = _iri_values([roads[i] for i in todo], start=lo, over=(lo, hi))
-        rows = [i for _, idx in distinct.values() for i in idx]  # each cell's road: its row
-        which = np.repeat(np.arange(len(distinct)), [len(idx) for _, idx in distinct.values()])
-        for (_, idx), value in zip(distinct.values(), values):
+        rows = [i for _, idx, _, _ in distinct for i in idx]  # each cell's road: its row
+        which = np.repeat(np.arange(len(distinct)), [len(idx) for _, idx, _, _ in distinct])
+        for (_, idx, _, _), value in zip(distinct, values):
             out["profile_iri"][idx] = value
         f1 = {id(b): b for b, *_ in members}  # per bridge, not per cell
         f1 = {key: b.frequencies[0] for key, b in f1.items()}
         out["critical_power"][rows] = _critical_power(
-            [p for p, _ in distinct.values()], lo, hi, which,
+            roads, lo, hi, which,
             np.array([f1[id(members[i][0])] / members[i][3] for i in rows]))
     return out
+
+
+def _stretch_batches(ranges):
+    """``(lo, hi, [(profile, cells, road, (lo, hi) of the road)])`` per batch of crossed
+    stretches filtered together, from ``ranges`` (``{(start, dx, samples, lo, hi):
+    {id(road): (road, cells)}}``: the roads of one sample grid and stretch).
+
+    A grid's roads are one batch, as they are. Stretches of one spacing and length on
+    several grids -- roads shifted by whole samples (a Monte Carlo over offsets: each
+    sample its own start, so its own grid) -- are one batch too, each road as a view of
+    its samples from the stretch's first on, started at 0: the same samples, so the same
+    IRI and PSD, in one call, not one a road (1.1 ms a sample, 14 times the engine). The
+    views run on to the shortest road's end, far past the stretch (a generated road
+    covers ``max_offset`` more), as the filters' look-ahead needs no more."""
+    families: dict = {}
+    for (_, dx, _, lo, hi), distinct in ranges.items():
+        first = next(iter(distinct.values()))[0]
+        i0, i1 = first._index_range(lo, hi)
+        families.setdefault((dx, i1 - i0), []).append(((lo, hi), distinct, i0))
+    for (dx, steps), family in families.items():
+        if len(family) == 1:
+            (lo, hi), distinct, _ = family[0]
+            yield lo, hi, [(p, idx, p, (lo, hi)) for p, idx in distinct.values()]
+            continue
+        tail = min(len(p) - i0 for _, distinct, i0 in family for p, _ in distinct.values())
+        views = [(Profile._trusted(p.elevation[i0:i0 + tail], dx, 0.0, p.name, {}), idx, p,
+                  span) for span, distinct, i0 in family for p, idx in distinct.values()]
+        yield 0.0, steps * dx, views
 
 
 #: Most frequency bins :func:`_critical_power` computes one by one (a matrix product per
