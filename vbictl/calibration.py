@@ -146,6 +146,10 @@ class CalibrationResult:
         ``cases``.
     warnings : list of str
         The :class:`CalibrationWarning` messages of this fit.
+    references : list
+        Every reference in the order of ``cases``: ``(time, displacement)`` arrays of a
+        history (at output point ``point``), None for an amplification target; what
+        :meth:`plot` draws the fit against.
     """
 
     factors: dict
@@ -161,6 +165,39 @@ class CalibrationResult:
     on_bound: dict = field(default_factory=dict)
     responses: list = field(default_factory=list, repr=False)
     warnings: list = field(default_factory=list)
+    references: list = field(default_factory=list, repr=False)
+
+    def plot(self, reference: CrossingResponse | tuple | list | None = None, **kwargs):
+        """The fitted crossing against the reference, and the scan of the misfit (see
+        :func:`vbictl.plotting.calibration_plot`).
+
+        Parameters
+        ----------
+        reference : CrossingResponse, (time, displacement) or list of them, optional
+            Histories to draw the fit against; default the references :func:`calibrate`
+            fitted (:attr:`references`).
+        **kwargs
+            Keywords of :func:`vbictl.plotting.calibration_plot` (``point``, ``scan``,
+            units by name, ``ax``, ``label``, ``title``, line properties).
+
+        Returns
+        -------
+        control.ControlPlot
+
+        Examples
+        --------
+        >>> import vbictl as vb
+        >>> beam = vb.SimplySupportedBeam.from_frequency(12.0, 9.94, mass=2.5e4)
+        >>> truck = vb.SprungMass.from_frequency(3.5e3, 3.2, 0.2)
+        >>> ref = vb.crossing_response(scale_bridge(beam, 1.12), truck, speed=18.0)
+        >>> fit = calibrate(beam, truck, None, 18.0, ref, scan_points=5,
+        ...                 bounds={"stiffness_factor": (0.5, 2)})
+        >>> fit.plot(title="1.12 recovered").axes.shape
+        (2, 1)
+        """
+        from .plotting import calibration_plot
+
+        return calibration_plot(self, reference, **kwargs)
 
 
 def _reference_history(reference, point):
@@ -574,4 +611,6 @@ def calibrate(bridge: Bridge, vehicle: Vehicle | None = None, profile: Profile |
         response=run(u, train[0]), scan=scan, success=bool(sol.success),
         n_evaluations=count[0], cases=pd.DataFrame([rows[k] for k in order], index=order),
         test_misfit=misfit(u, held) if held else None, sensitivity=sensitivity,
-        on_bound=on_bound, responses=[run(u, k) for k in order], warnings=messages)
+        on_bound=on_bound, responses=[run(u, k) for k in order], warnings=messages,
+        references=[None if all_cases[k].target_daf is not None
+                    else (all_cases[k].t_ref, all_cases[k].w_ref) for k in order])

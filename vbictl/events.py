@@ -98,6 +98,32 @@ class MovingLoadResponse:
         """Largest deflection magnitude over time and output points (m)."""
         return float(np.max(np.abs(self.displacement)))
 
+    def plot(self, **kwargs):
+        """Deflection against time or station (see :func:`vbictl.plotting.moving_load_plot`).
+
+        Parameters
+        ----------
+        **kwargs
+            Keywords of :func:`vbictl.plotting.moving_load_plot` (``xaxis``, units by name,
+            ``ax``, ``label``, ``title``, line properties).
+
+        Returns
+        -------
+        control.ControlPlot
+
+        Examples
+        --------
+        >>> import numpy as np, vbictl as vb
+        >>> b = vb.SimplySupportedBeam.from_frequency(25.0, 4.0, mass=6e4)
+        >>> t = np.linspace(0.0, 25.0 / 20.0, 201)
+        >>> r = vb.moving_load_response(b, t, np.full(t.size, 1e5), speed=20.0)
+        >>> r.plot(deflection_unit="mm").axes[0, 0].get_ylabel()
+        'deflection (mm)'
+        """
+        from .plotting import moving_load_plot
+
+        return moving_load_plot(self, **kwargs)
+
 
 def _modal_foh(bridge: Bridge, h: np.ndarray):
     """Exact one-step maps of every mode for a force linear over a step of length ``h``.

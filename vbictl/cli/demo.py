@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..units import ft, inch, lbf, mph
+from ..units import inch, lbf, mph
 from ._common import UNIT_RULE, out_folder, quantity
 
 
@@ -72,10 +72,8 @@ def run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     from ..plotting import crossing_plot
 
-    us_units = dict(x_unit=ft, x_label="front-axle station (ft)", deflection_unit=inch,
-                    deflection_label="deflection (in)", force_unit=lbf,
-                    force_label="contact force (lbf)", acceleration_unit=inch,
-                    acceleration_label="vehicle acceleration (in/s²)")
+    us_units = dict(x_unit="ft", deflection_unit="in", force_unit="lbf",
+                    acceleration_unit="in/s^2")
     cplt = crossing_plot(rough, label="rough profile", **us_units)
     crossing_plot(smooth, ax=cplt.axes, label="smooth road", linestyle="--", **us_units)
     path = out / "crossing.png"

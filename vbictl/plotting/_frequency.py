@@ -15,6 +15,7 @@ import numpy as np
 
 from .. import _validation as check
 from ..units import parse_quantity
+from ._common import axes_array
 
 __all__ = [
     "daf_vs_speed_plot",
@@ -222,7 +223,8 @@ def spatial_response_plot(response, plot_type: str | None = None, *args,
 
 
 def response_psd_plot(result, *, outputs=None, ax=None, label: str | None = None,
-                      show_rms: bool = True, **line_kwargs) -> ct.ControlPlot:
+                      show_rms: bool = True, title: str | None = None,
+                      **line_kwargs) -> ct.ControlPlot:
     """Output PSDs of a :class:`vbictl.frequency.ResponsePSD` against frequency (log-log).
 
     Parameters
@@ -230,12 +232,15 @@ def response_psd_plot(result, *, outputs=None, ax=None, label: str | None = None
     result : ResponsePSD
     outputs : str or list of str, optional
         Which outputs (default all), one panel each.
-    ax : Axes or array of Axes, optional
-        Draw into existing axes (one per output).
+    ax : Axes, or a list or array of Axes, optional
+        Draw into existing axes, one per output drawn (e.g. a previous plot's
+        ``cplt.axes``).
     label : str, optional
         Legend label (default: the RMS).
     show_rms : bool, optional
         Put the RMS in the legend.
+    title : str, optional
+        Figure title (default: the speed).
     **line_kwargs
         Passed to :meth:`matplotlib.axes.Axes.loglog`.
 
@@ -262,7 +267,7 @@ def response_psd_plot(result, *, outputs=None, ax=None, label: str | None = None
         fig, axs = plt.subplots(len(names), 1, sharex=True, squeeze=False,
                                 figsize=(7, 2.8 * len(names)), layout="constrained")
     else:
-        axs = np.atleast_1d(ax).reshape(-1, 1)
+        axs = axes_array(ax, len(names)).reshape(-1, 1)
         fig = axs[0, 0].figure
     lines = np.empty(axs.shape, dtype=object)
     for row, name in enumerate(names):
@@ -276,25 +281,38 @@ def response_psd_plot(result, *, outputs=None, ax=None, label: str | None = None
         if text is not None:
             a.legend()
     axs[-1, 0].set_xlabel("frequency (Hz)")
-    fig.suptitle(f"Response PSD at {result.speed:.3g} m/s")
+    fig.suptitle(title if title is not None else f"Response PSD at {result.speed:.3g} m/s")
     return ct.ControlPlot(lines, axs, fig)
 
 
+#: The length unit of the wavelengths marked on a speed axis in each speed unit.
+_WAVELENGTH_UNITS = {"mph": "ft", "ft/s": "ft", "in/s": "in", "kmh": "m", "km/h": "m",
+                     "m/s": "m"}
+
+
 def daf_vs_speed_plot(result, *, ax=None, speed_unit: str = "m/s", label: str | None = None,
-                      mark_resonances: bool = True, **line_kwargs) -> ct.ControlPlot:
+                      mark_resonances: bool = True, wavelength_unit: str | None = None,
+                      title: str | None = None, **line_kwargs) -> ct.ControlPlot:
     """DAF against speed, the resonance speeds ``v = f_j lambda_k`` marked.
 
     Parameters
     ----------
     result : DafSpeedMap
         From :func:`vbictl.daf_vs_speed`.
-    ax : Axes, optional
+    ax : Axes, or a list or array of 1 Axes, optional
+        Draw into existing axes (e.g. a previous plot's ``cplt.axes``).
     speed_unit : str, optional
         Display unit of the speed axis (``"m/s"``, ``"mph"``, ``"in/s"``...).
     label : str, optional
         Legend label of the curve.
     mark_resonances : bool, optional
         Draw the resonance speeds that fall inside the swept range.
+    wavelength_unit : str, optional
+        Unit of the wavelengths in the resonance labels; default that of the speed
+        unit's system: ``"ft"`` for ``"mph"`` and ``"ft/s"``, ``"in"`` for ``"in/s"``,
+        ``"m"`` for ``"m/s"`` and ``"km/h"``.
+    title : str, optional
+        Title (default: what the dashed lines are).
     **line_kwargs
         Passed to :meth:`matplotlib.axes.Axes.plot`.
 
@@ -310,10 +328,19 @@ def daf_vs_speed_plot(result, *, ax=None, speed_unit: str = "m/s", label: str | 
     >>> res = vb.daf_vs_speed(b, vb.MovingForce(1e5), None, [10.0, 20.0], wavelengths=[4.0])
     >>> daf_vs_speed_plot(res).axes.shape
     (1, 1)
+    >>> cplt = daf_vs_speed_plot(res, speed_unit="mph")     # 4 Hz x 4 m = 16 m/s = 35.8 mph
+    >>> cplt.axes[0, 0].texts[0].get_text()
+    '4 Hz × 13.1 ft'
     """
-    unit = parse_quantity(f"1{speed_unit}", name="speed_unit")
+    unit = parse_quantity(f"1{speed_unit}", name="speed_unit", dimension="speed")
+    if wavelength_unit is None:
+        wavelength_unit = _WAVELENGTH_UNITS.get(speed_unit.strip(), "m")
+    lam_unit = parse_quantity(f"1{wavelength_unit}", name="wavelength_unit",
+                              dimension="length")
     if ax is None:
         fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
+    else:
+        ax = axes_array(ax, 1)[0]
     fig = ax.figure
     lines = ax.plot(result.speeds / unit, result.daf, marker=".", label=label, **line_kwargs)
     if mark_resonances:
@@ -322,7 +349,8 @@ def daf_vs_speed_plot(result, *, ax=None, speed_unit: str = "m/s", label: str | 
             for lam, v in zip(result.dominant_wavelengths, result.resonance_speeds[j]):
                 if lo <= v <= hi:
                     ax.axvline(v / unit, color="C3", ls="--", lw=1)
-                    ax.annotate(f"{f:.3g} Hz × {lam:.3g} m", (v / unit, 1.0),
+                    ax.annotate(f"{f:.3g} Hz × {lam / lam_unit:.3g} {wavelength_unit}",
+                                (v / unit, 1.0),
                                 xycoords=("data", "axes fraction"), xytext=(3, -12),
                                 textcoords="offset points", fontsize=8, color="C3")
     ax.set_xlabel(f"speed ({speed_unit})")
@@ -330,18 +358,25 @@ def daf_vs_speed_plot(result, *, ax=None, speed_unit: str = "m/s", label: str | 
     ax.grid(True, alpha=0.3)
     if label is not None:
         ax.legend()
-    ax.set_title("DAF against speed (dashed: v = f_bridge × dominant wavelength)")
-    return ct.ControlPlot(np.array([[lines]], dtype=object), np.array([[ax]]), fig)
+    ax.set_title(title if title is not None else
+                 "DAF against speed (dashed: v = f_bridge × dominant wavelength)")
+    out = np.empty((1, 1), dtype=object)
+    out[0, 0] = list(lines)
+    return ct.ControlPlot(out, np.array([[ax]], dtype=object), fig)
 
 
-def frequencies_along_span_plot(table, *, ax=None, **line_kwargs) -> ct.ControlPlot:
+def frequencies_along_span_plot(table, *, ax=None, title: str | None = None,
+                                **line_kwargs) -> ct.ControlPlot:
     """Coupled natural frequencies and damping ratios against vehicle position.
 
     Parameters
     ----------
     table : pandas.DataFrame
         From :func:`vbictl.frequencies_along_span`.
-    ax : array of 2 Axes, optional
+    ax : list or array of 2 Axes, optional
+        Draw into existing axes (e.g. a previous plot's ``cplt.axes``).
+    title : str, optional
+        Title (default: what the figure shows).
     **line_kwargs
         Passed to :meth:`matplotlib.axes.Axes.plot`.
 
@@ -362,7 +397,7 @@ def frequencies_along_span_plot(table, *, ax=None, **line_kwargs) -> ct.ControlP
     if ax is None:
         fig, axs = plt.subplots(2, 1, sharex=True, figsize=(7, 5), layout="constrained")
     else:
-        axs = np.asarray(ax).ravel()
+        axs = axes_array(ax, 2)
         fig = axs[0].figure
     x = table.index.to_numpy()
     lines = np.empty((2, 1), dtype=object)
@@ -377,5 +412,6 @@ def frequencies_along_span_plot(table, *, ax=None, **line_kwargs) -> ct.ControlP
     axs[0].legend(fontsize=8)
     for a in axs:
         a.grid(True, alpha=0.3)
-    axs[0].set_title("Coupled modes with the vehicle frozen along the span")
+    axs[0].set_title(title if title is not None else
+                     "Coupled modes with the vehicle frozen along the span")
     return ct.ControlPlot(lines, np.asarray(axs).reshape(2, 1), fig)

@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..units import parse_quantity
+from ._common import axes_array
 
 __all__ = ["grind_plot", "ground_panels", "iri_plot", "profile_plot", "spectrum_plot",
            "straightedge_plot"]
@@ -30,9 +31,11 @@ def _panel(lines) -> np.ndarray:
 
 
 def _axes(ax, rows=1):
+    """(figure, flat array of ``rows`` Axes): new ones, or ``ax`` -- one Axes, a list or a
+    previous plot's ``cplt.axes`` -- checked to hold ``rows``."""
     if ax is not None:
-        axes = np.atleast_1d(ax)
-        return axes.ravel()[0].figure, axes
+        axes = axes_array(ax, rows)
+        return axes[0].figure, axes
     fig, axes = plt.subplots(rows, 1, sharex=True, squeeze=False,
                              figsize=(7, 3 + 1.6 * rows))
     return fig, axes[:, 0]
@@ -48,8 +51,8 @@ def profile_plot(profile, *, distance_unit: str = "m", elevation_unit: str = "mm
     profile : Profile
     distance_unit, elevation_unit : str
         Axis units (``"ft"``, ``"in"``...).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw in (to overlay profiles).
+    ax : matplotlib.axes.Axes, or a list or array of 1, optional
+        Axes to draw in (to overlay profiles), e.g. a previous plot's ``cplt.axes``.
     label : str, optional
         Legend label (default the profile's name).
     title : str, optional
@@ -96,8 +99,8 @@ def iri_plot(result, *, distance_unit: str = "m", ax=None, title: str | None = N
         From :func:`vbictl.iri` (or :func:`vbictl.mri`, whose tracks are drawn too).
     distance_unit : str
         Unit of the stations (``"ft"``, ``"mi"``...); the IRI stays in ``result.unit``.
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw in.
+    ax : matplotlib.axes.Axes, or a list or array of 1, optional
+        Axes to draw in, e.g. a previous plot's ``cplt.axes``.
     title : str, optional
         Figure title (default the index and its value).
     **line_kwargs
@@ -155,8 +158,8 @@ def spectrum_plot(spectrum, *, fit=None, classes: bool = True, ax=None,
         Draw the fitted line over its band.
     classes : bool
         Draw the class limits ``Gd(n0) (n/n0)^-2`` and class letters (elevation only).
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw in.
+    ax : matplotlib.axes.Axes, or a list or array of 1, optional
+        Axes to draw in, e.g. a previous plot's ``cplt.axes``.
     title : str, optional
         Figure title (default the profile's name).
 
@@ -169,8 +172,8 @@ def spectrum_plot(spectrum, *, fit=None, classes: bool = True, ax=None,
     >>> import vbictl as vb
     >>> p = vb.iso8608_profile(1000.0, 0.1, road_class="C", seed=1)
     >>> cplt = vb.fit_iso8608(p).plot()
-    >>> len(cplt.lines[0]) >= 2
-    True
+    >>> len(cplt.lines[0, 0])        # the PSD and the fitted line
+    2
     """
     from ..profiles.iso8608 import ISO8608_N0, iso8608_classes
 
@@ -198,19 +201,23 @@ def spectrum_plot(spectrum, *, fit=None, classes: bool = True, ax=None,
     legend = a.legend(loc="lower left", fontsize=8)
     a.grid(True, which="both", alpha=0.3)
     fig.suptitle(title if title is not None else (spectrum.name or "profile spectrum"))
-    return ct.ControlPlot(np.array([lines], dtype=object), np.array([[a]]), fig, legend=legend)
+    return ct.ControlPlot(_panel(lines), np.array([[a]]), fig, legend=legend)
 
 
 def straightedge_plot(result, *, ax=None, distance_unit: str = "m",
                       deviation_unit: str = "mm", title: str | None = None) -> ct.ControlPlot:
     """Straightedge deviation along the road, the tolerance band and the violations.
 
+    Each violation is shaded from its first to its last station, widened by half the
+    sample spacing each side (the stretch those stations stand for), so that a violation
+    of one station shows too.
+
     Parameters
     ----------
     result : StraightedgeCheck
         From :func:`vbictl.check_straightedge`.
-    ax : matplotlib.axes.Axes, optional
-        Axes to draw in.
+    ax : matplotlib.axes.Axes, or a list or array of 1, optional
+        Axes to draw in, e.g. a previous plot's ``cplt.axes``.
     distance_unit, deviation_unit : str
         Axis units (e.g. ``"ft"``, ``"in"``).
     title : str, optional
@@ -226,7 +233,7 @@ def straightedge_plot(result, *, ax=None, distance_unit: str = "m",
     >>> z = np.zeros(300); z[150] = 0.01
     >>> res = vb.check_straightedge(vb.Profile(z, dx=0.05), 3.0, 0.003)
     >>> cplt = res.plot()
-    >>> len(cplt.lines[0])
+    >>> len(cplt.lines[0, 0])        # the deviation and the two tolerance lines
     3
     """
     du = _unit(distance_unit, "distance_unit")
@@ -238,8 +245,9 @@ def straightedge_plot(result, *, ax=None, distance_unit: str = "m",
     for sign in (1, -1):
         lines += a.plot(x[[0, -1]], [sign * result.tolerance / eu] * 2, "r--", lw=0.8,
                         label="tolerance" if sign > 0 else None)
+    half = result.profile.dx / 2  # each station stands for dx: a one-station run shows
     for row in result.violations.itertuples():
-        a.axvspan(row.start / du, row.end / du, color="r", alpha=0.2, lw=0)
+        a.axvspan((row.start - half) / du, (row.end + half) / du, color="r", alpha=0.2, lw=0)
     a.set_xlabel(f"distance ({distance_unit})")
     a.set_ylabel(f"deviation ({deviation_unit}), + = below the edge")
     legend = a.legend(loc="upper right", fontsize=8)
@@ -248,7 +256,7 @@ def straightedge_plot(result, *, ax=None, distance_unit: str = "m",
     fig.suptitle(title if title is not None else
                  f"{result.profile.name or 'profile'}: {result.length / du:g} {distance_unit} "
                  f"straightedge, {verdict}")
-    return ct.ControlPlot(np.array([lines], dtype=object), np.array([[a]]), fig, legend=legend)
+    return ct.ControlPlot(_panel(lines), np.array([[a]]), fig, legend=legend)
 
 
 def grind_plot(result, *, ax=None, distance_unit: str = "m", elevation_unit: str = "mm",
@@ -259,8 +267,8 @@ def grind_plot(result, *, ax=None, distance_unit: str = "m", elevation_unit: str
     ----------
     result : GrindResult
         From :func:`vbictl.grind`.
-    ax : array of two matplotlib.axes.Axes, optional
-        Axes to draw in.
+    ax : list or array of two matplotlib.axes.Axes, optional
+        Axes to draw in, e.g. a previous plot's ``cplt.axes``.
     distance_unit, elevation_unit : str
         Axis units.
     title : str, optional
