@@ -92,6 +92,7 @@ GRILLAGES = {40: examples.notes_grillage_40ft, 100: examples.notes_grillage_100f
 RUN = {int(b) for b in os.environ.get("VBICTL_FE_BRIDGES", "100" if QUICK else
                                       "40,100,140").split(",")}
 BENCHMARKS = Path(vb.__file__).resolve().parents[1] / "benchmarks"
+BUILT = {}   # the grillages built in this run, by bridge and span count
 
 # %% [markdown]
 # ## The 100 ft bridge: the grillage and its modes
@@ -114,6 +115,7 @@ def build(bridge):
                           for n, b in grillages.items()},
                          index=pd.RangeIndex(1, 9, name="mode"))
     print(modes.round(3).to_string())
+    BUILT[bridge] = grillages
     return grillages
 
 
@@ -131,6 +133,23 @@ axes[0].set_ylabel("mass-normalised shape")
 axes[0].legend(fontsize=8)
 plt.tight_layout()
 plt.show()
+
+# the text below: the largest |shape| of modes 1-3 along each path
+seen = pd.DataFrame({p: np.max(np.abs(b1.on_path(p).mode_shapes(b1.stations)[:, :3]), axis=0)
+                     for p in b1.paths}, index=["mode 1", "mode 2", "mode 3"]).T
+print(seen.round(3).to_string())
+f1, f2, f3 = b1.frequencies[:3]
+# f1 = 3.99 Hz (the source's, fitted); mode 2 0.75 Hz above it (0.743 on quick mode's
+# 20-element mesh), mode 3 at 10 Hz
+assert round(f1, 2) == FACTS[100]["f1"] and round(f3) == 10
+assert round(f2 - f1, 2) == 0.75 if not QUICK else abs(f2 - f1 - 0.75) < 0.01, f2 - f1
+m1, m2, m3 = (seen[c] for c in seen)
+# mode 1 nearly alike on the three paths (within 5 %); mode 2 on path 1 as strong as mode 1
+# (within 10 %), on path 2 at half that (0.4-0.6), on path 3 hardly (under a tenth); mode 3
+# seen most on path 3
+assert m1.max() / m1.min() < 1.05 and abs(m2["path 1"] / m1["path 1"] - 1) < 0.1
+assert 0.4 < m2["path 2"] / m2["path 1"] < 0.6 and m2["path 3"] < 0.1 * m2["path 1"]
+assert m3.idxmax() == "path 3"
 
 # %% [markdown]
 # Mode 1 is the deck's bending, seen nearly alike on the three paths. Mode 2, 0.75 Hz
@@ -319,7 +338,7 @@ cases[140] = study(140)
 # average on the single span (mean absolute; at most 2.9 %) and by 8.2 % on two spans
 # (at most 38 %). On one span the line is 1.0 % high for both vehicles: on a long span
 # with one path and vehicles near f1, the line's one mode is most of what the vehicle
-# sees. On two spans it is low, by 8.5 % for vehicle 3 and 4.8 % for vehicle 4 on
+# sees. On two spans it is low, by 8.5 % for vehicle 3 and 4.7 % for vehicle 4 on
 # average -- but there the line is calibrated to the source's two-span K_mid, which is
 # 19 % softer than this grillage's (not fitted to two spans), so the comparison mixes
 # the line's form with that misfit. The FE static solve and the 30 modes' static
@@ -331,14 +350,40 @@ cases[140] = study(140)
 # ## The three bridges side by side
 #
 # Mean absolute line-vs-grillage difference in amplification (and the largest), from the
-# full study's tables:
-#
-# | bridge | cases | 1 span | 2 spans |
-# |---|---|---|---|
-# | 40 ft (vehicles 1, 4; 2 paths) | 120 | 6.6 % (27 %) | 8.5 % (40 %) |
-# | 100 ft (vehicles 2, 4; 3 paths) | 180 | 6.3 % (22 %) | 8.4 % (37 %) |
-# | 140 ft (vehicles 3, 4; 1 path) | 60 | 1.3 % (2.9 %) | 8.2 % (38 %) |
-#
+# full study's tables (this run's in full mode, the committed ones in quick mode):
+
+# %%
+from IPython.display import Markdown, display  # noqa: E402
+
+
+def full_table(bridge):
+    """The full study's table of ``bridge``: this run's, except for quick mode's one-profile
+    100 ft run (then the committed one); None outside a checkout."""
+    return committed(bridge) if QUICK and bridge in RUN else cases[bridge]
+
+
+def abs_mean(d):
+    return np.mean(np.abs(d))
+
+
+def abs_max(d):
+    return np.max(np.abs(d))
+
+
+rows = []
+for bridge in (40, 100, 140):
+    t = full_table(bridge)
+    if t is None:
+        continue
+    diff = t.groupby("spans")["line_vs_grillage_pct"]
+    mean_d, max_d = diff.agg(abs_mean), diff.agg(abs_max)
+    what = (f"vehicles {', '.join(map(str, FACTS[bridge]['vehicles']))}; "
+            f"{len(FACTS[bridge]['paths'])} path{'s' * (len(FACTS[bridge]['paths']) > 1)}")
+    rows.append(f"| {bridge} ft ({what}) | {len(t)} | "
+                + " | ".join(f"{mean_d[n]:.1f} % ({max_d[n]:.2g} %)" for n in (1, 2)) + " |")
+display(Markdown("| bridge | cases | 1 span | 2 spans |\n|---|---|---|---|\n" + "\n".join(rows)))
+
+# %% [markdown]
 # Between the same line model and the notes' LUSAS runs: 6.8 % and 7.2 % (measured by this
 # project, above; the notes show that comparison as plots).
 # The grillages are calibrated to the same single-span facts as the line, so their
@@ -369,4 +414,91 @@ for bridge, table in cases.items():
         mean_abs_diff_pct=("line_vs_grillage_pct", lambda d: np.mean(np.abs(d))),
         max_abs_diff_pct=("line_vs_grillage_pct", lambda d: np.max(np.abs(d)))
     ).round(2).to_string())
+
+# %% [markdown]
+# ## The text's numbers, checked
+#
+# Each number the text above gives from the full study's tables, to the digits written (this
+# run's tables in full mode -- after they are written, so a changed result still reaches
+# the CSVs -- and the committed ones in quick mode).
+
+# %%
+def figures(t):
+    """What the text quotes from a case table, in %."""
+    by = t.groupby(["spans", "vehicle"])["line_vs_grillage_pct"]
+    fe_static = 100 * (t["grillage_fe_static"] / t["grillage"] - 1)
+    return {"mean": t.groupby("spans")["line_vs_grillage_pct"].agg(abs_mean),
+            "max": t.groupby("spans")["line_vs_grillage_pct"].agg(abs_max),
+            "signed": by.mean(), "abs": by.agg(abs_mean),
+            "path": t.groupby(["spans", "path", "vehicle"])["line_vs_grillage_pct"].agg(abs_mean),
+            "fe_static": fe_static.abs().groupby(t["spans"]).max(),
+            "lift": t.groupby("vehicle")["lift_off_pct"].mean(), "n": len(t)}
+
+
+def rounds(values, digits):
+    return [round(float(v), digits) for v in values]
+
+
+tables = {b: full_table(b) for b in (40, 100, 140)}
+if tables[100] is not None:
+    f = figures(tables[100])
+    # "In the full study (180 cases) ... 6.3 % on average on the single span and 8.4 % on two
+    # spans (... up to 22 % and 37 %)"
+    assert f["n"] == 180 and rounds(f["mean"], 1) == [6.3, 8.4] and rounds(f["max"], 0) == [22, 37]
+    # "On average the line is within 5 % of the grillage (3.2 % and 4.9 % high on one span for
+    # vehicles 2 and 4)"
+    assert np.all(f["signed"].abs() < 5) and rounds(f["signed"][1], 1) == [3.2, 4.9]
+    # "largest mean differences on one span are path 1 with vehicle 4 and path 3 with vehicle
+    # 2 (9 % each); on two spans path 3 with vehicle 2 (15 %)"
+    one, two = f["path"][1], f["path"][2]
+    assert set(one.nlargest(2).index) == {(1, 4), (3, 2)} and rounds(one.nlargest(2), 0) == [9, 9]
+    assert two.idxmax() == (3, 2) and round(two.max()) == 15
+    # "The FE static solve and the 30 modes' own static influence give amplifications within
+    # 1.6 % of each other"
+    assert f["fe_static"].max() < 1.6, f["fe_static"]
+if tables[40] is not None:
+    f = figures(tables[40])
+    # "(120 cases) ... 6.6 % ... 8.5 % ... (up to 27 % and 40 %)"
+    assert f["n"] == 120 and rounds(f["mean"], 1) == [6.6, 8.5] and rounds(f["max"], 0) == [27, 40]
+    # vehicle 1 parts most: 7.7 % on one span, 13 % on two, the line 12 % low; vehicle 4 5.5 %
+    # and 3.6 %; vehicle 1 lifts off for a fifth of the time
+    assert round(f["abs"][1, 1], 1) == 7.7 and round(f["abs"][2, 1]) == 13
+    assert round(f["signed"][2, 1]) == -12
+    assert rounds([f["abs"][1, 4], f["abs"][2, 4]], 1) == [5.5, 3.6]
+    assert all(f["abs"][n, 1] > f["abs"][n, 4] for n in (1, 2))
+    assert round(f["lift"][1] / 100, 1) == 0.2
+    # "The FE static solve and the modes' static influence agree to 0.2 %"
+    assert round(f["fe_static"].max(), 1) <= 0.2, f["fe_static"]
+if tables[140] is not None:
+    f = figures(tables[140])
+    # "(60 cases) ... 1.3 % ... (at most 2.9 %) and by 8.2 % on two spans (at most 38 %)"
+    assert f["n"] == 60 and rounds(f["mean"], 1) == [1.3, 8.2]
+    assert round(f["max"][1], 1) == 2.9 and round(f["max"][2]) == 38
+    # "On one span the line is 1.0 % high for both vehicles ... On two spans it is low, by
+    # 8.5 % for vehicle 3 and 4.7 % for vehicle 4"
+    assert rounds(f["signed"][1], 1) == [1.0, 1.0] and rounds(f["signed"][2], 1) == [-8.5, -4.7]
+    # "within 0.8 % (one span) and 1.3 % (two)"
+    assert all(a <= b for a, b in zip(rounds(f["fe_static"], 1), (0.8, 1.3))), f["fe_static"]
+if QUICK and committed(100) is not None:
+    # quick mode's one profile (ISO_C10-300e-06_w-2_1, one of the two the convergence text
+    # measured) against the full study's 40 elements: "the quick mode's 20 elements by 0.5 %"
+    # on one span; the line model does not depend on the grillage's mesh
+    both = cases[100].merge(committed(100), on=["spans", "path", "vehicle", "profile"],
+                            suffixes=("", " (committed)"))
+    assert len(both) == len(cases[100])
+    moved = 100 * (both["grillage"] / both["grillage (committed)"] - 1)
+    assert round(moved.abs().max(), 1) <= 0.5, moved
+    assert np.allclose(both["line"], both["line (committed)"], rtol=1e-4, atol=0)
+if not QUICK:
+    # the grillages not fitted to two spans: 40 ft at 9.953 Hz, -0.27 % from the source's
+    # 9.98; 140 ft at 2.080 Hz; each single span at its source f1
+    for bridge, f1 in ((40, 9.95), (100, 3.99), (140, 2.08)):
+        if 1 in BUILT.get(bridge, {}):
+            assert round(BUILT[bridge][1].frequencies[0], 2) == f1
+    if 2 in BUILT.get(40, {}):
+        f40 = BUILT[40][2].frequencies[0]
+        assert round(f40, 3) == 9.953
+        assert round(100 * (f40 / FACTS[40]["f1_2_spans"] - 1), 2) == -0.27
+    if 2 in BUILT.get(140, {}):
+        assert round(BUILT[140][2].frequencies[0], 3) == 2.080
 print(f"notebook ran in {time.perf_counter() - T0:.1f} s ({'quick' if QUICK else 'full'} mode)")

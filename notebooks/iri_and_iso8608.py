@@ -59,6 +59,10 @@ from vbictl.units import ft, inch, iri_to_in_per_mi, slinch
 
 QUICK = os.environ.get("VBICTL_QUICK") == "1"
 T0 = time.perf_counter()
+# the notes' parameter table ("IRI and ISO 8608"): lower bound, upper bound, step
+NOTES_TABLE = {"iri": (50, 400, None), "waviness": (1.5, 4.0, 0.5),
+               "bridge_frequency": (1, 6, 1), "bridge_mass": (1500, 2500, 500),
+               "vehicle_mass": (10, 300, 50)}
 
 SPEED = vb.examples.NOTES_SPEED          # 720 in/s (41 mph)
 APPROACH = vb.examples.NOTES_APPROACH    # 100 ft of approach before the span
@@ -90,6 +94,10 @@ print(f"{len(library)} profiles: {len(IRIS)} IRIs x {len(WAVINESSES)} wavinesses
       f"{N_REAL} realisations, {LENGTH / ft:.1f} ft at {DX / inch:g} in")
 check = library[IRIS[1], WAVINESSES[0], 0]
 print(f"check: IRI of {check.name!r} = {vb.iri(check, unit='in/mi').value:.2f} in/mi")
+assert abs(vb.iri(check, unit="in/mi").value - IRIS[1]) < 0.01
+# the library spans the notes' IRI and waviness bounds (the table in section 4)
+assert (min(IRIS), max(IRIS)) == NOTES_TABLE["iri"][:2]
+assert (min(WAVINESSES), max(WAVINESSES)) == NOTES_TABLE["waviness"][:2]
 
 # %% [markdown]
 # ### The waviness plot
@@ -104,7 +112,7 @@ print(f"check: IRI of {check.name!r} = {vb.iri(check, unit='in/mi').value:.2f} i
 # %%
 iri_plot = 200
 fig, ax = plt.subplots(figsize=(7.5, 4.5))
-rows, plotted = [], []
+rows, plotted, curves = [], [], []
 for w in WAVINESSES:
     spectra = [vb.profile_psd(library[iri_plot, w, r], segment_length=LENGTH / 2)
                for r in range(N_REAL)]
@@ -115,6 +123,7 @@ for w in WAVINESSES:
     keep = (sm.n > 0) & (sm.n <= vb.ISO8608_BAND[1])
     ax.loglog(sm.n[keep] * ft, sm.psd[keep] / ft**3, label=f"w = {w:g}")
     plotted.append(sm.psd[keep] / ft**3)
+    curves.append((sm.n[keep], sm.psd[keep]))
     fit = vb.fit_iso8608(library[iri_plot, w, 0], segment_length=LENGTH / 2)
     rows.append((w, library[iri_plot, w, 0].metadata["iri_scale"], fit.gd0 * 1e6,
                  fit.waviness, fit.road_class))
@@ -135,15 +144,25 @@ plt.show()
 print(" w    fitted Gd(n0) (1e-6 m^3)  fitted w   class")
 for w, _, gd, wfit, cls in rows:
     print(f"{w:4.1f}   {gd:12.1f}            {wfit:5.2f}     {cls}")
+# the text above: at equal IRI a larger w has more power at the longest wavelengths plotted
+# and less at the shortest; the curves cross at about 2-20 m (to the metre)
+psd = np.array([c[1] for c in curves])
+assert np.all(np.diff(psd[:, 0]) > 0) and np.all(np.diff(psd[:, -1]) < 0)
+crossings = [1 / curves[0][0][k] for a in range(len(psd)) for b in range(a + 1, len(psd))
+             for k in np.flatnonzero(np.diff(np.sign(psd[a] - psd[b])))]
+print(f"the curves cross at wavelengths {min(crossings):.1f} to {max(crossings):.1f} m")
+assert 2 <= round(min(crossings)) and round(max(crossings)) <= 20, crossings
 
 # %% [markdown]
 # ### Amplification over the library
 #
 # Every profile of the library crossed by the test truck, in one vectorised batch. Each
-# dot is one realisation: at a given IRI and $w$ the spread between realisations is as
-# large as the trend with IRI. Crossings in which the linear model would need a negative
-# tyre force (wheel lift-off: the heavy truck on a very rough road) are drawn hollow --
-# the model keeps the wheel on the road, so those values are not physical.
+# dot is one realisation: at a given IRI and $w$ the realisations spread apart, the more the
+# rougher the road; in the full run (6 realisations) the spread at the highest IRI is of the
+# order of the whole trend from the lowest IRI to the highest (printed below). Crossings in
+# which the linear model would need a negative tyre force (wheel lift-off: the heavy truck
+# on a very rough road, IRI 300 in/mi or more) are drawn hollow -- the model keeps the wheel
+# on the road, so those values are not physical.
 
 # %%
 keys = list(library)
@@ -171,8 +190,17 @@ print(f"amplification over the library: {res['daf'].min():.3f} to {res['daf'].ma
       f"lift-off in {int(res['lift_off'].sum())} of {len(keys)} crossings")
 for w in WAVINESSES:
     spread = [np.ptp([daf_lib[i, w, r] for r in range(N_REAL)]) for i in IRIS]
+    trend = np.mean([daf_lib[IRIS[-1], w, r] - daf_lib[IRIS[0], w, r] for r in range(N_REAL)])
     print(f"  w = {w:g}: spread between realisations (max - min) at each IRI: "
-          + ", ".join(f"{s:.3f}" for s in spread))
+          + ", ".join(f"{s:.3f}" for s in spread)
+          + f"; trend of the mean from {IRIS[0]} to {IRIS[-1]} in/mi {trend:.3f}")
+    # the text above: the spread grows with the IRI; in the full run it reaches, at the
+    # highest IRI, the order of the trend (between half and twice it)
+    assert np.all(np.diff(spread) > 0), spread
+    if not QUICK:
+        assert 0.5 < spread[-1] / trend < 2, (spread[-1], trend)
+# lift-off only on very rough roads (the text above)
+assert all(i >= 300 for (i, _w, _r), lifted in lift_lib.items() if lifted)
 
 # %% [markdown]
 # ## 2. Phase angle
@@ -288,6 +316,12 @@ print(f"constant PSD: amplification {res_c['daf'].min():.3f} to {res_c['daf'].ma
 pos_scenario = vb.Scenario(bridge_frequency=2.08, bridge_mass=2320 * slinch,
                            vehicle_frequency=2.8, vehicle_damping=0.2,
                            iri=IRI_PHASE, waviness=W_PHASE, realisation=3, seed=11)
+# the notes' parameter block (fnb, fnv, mb, blength, mt, dt, approach_length)
+b_pos, v_pos, _, speed_pos, start_pos = pos_scenario.build()
+assert round(b_pos.frequencies[0], 6) == 2.08 and round(b_pos.mass / slinch, 6) == 2320
+assert round(b_pos.length / ft, 6) == 140 and round(start_pos / ft, 6) == 100
+assert round(v_pos.mass / slinch, 6) == 200 and round(v_pos.frequencies[0], 6) == 2.8
+assert round(v_pos.damping_ratio, 6) == 0.2 and speed_pos == SPEED
 offsets = np.arange(0.0, 100.01, 10.0 if QUICK else 1.0) * ft
 pos = vb.sweep({"offset": offsets}, pos_scenario, static="beam")
 fig, ax = plt.subplots(figsize=(7, 3.5))
@@ -338,8 +372,19 @@ else:
             "bridge_mass": np.array([1500, 2000, 2500]) * slinch,
             "vehicle_mass": np.array([10, 60, 110, 160, 210, 260, 300]) * slinch,
             "realisation": [0, 1, 2]}
+# the grid against the notes' table: within its bounds; in the full run the bounds and steps
+# (the vehicle masses in steps of 50 from 10, ending at the bound 300), 15 876 crossings
+for name, (lo, hi, step) in NOTES_TABLE.items():
+    values = np.round(np.asarray(grid[name]) / (slinch if "mass" in name else 1), 9)
+    assert lo <= values.min() and values.max() <= hi, name
+    if not QUICK:
+        assert np.isclose(values.min(), lo) and np.isclose(values.max(), hi), name
+        if step is not None:
+            assert np.allclose(np.diff(values)[:-1 if name == "vehicle_mass" else None], step)
 t = time.perf_counter()
 ds = vb.sweep(grid, vb.Scenario(seed=11), static="beam")
+if not QUICK:
+    assert ds.daf.size == 15876
 elapsed = time.perf_counter() - t
 # US units on display: masses in slinch
 ds = ds.assign_coords(bridge_mass=("bridge_mass", ds.bridge_mass.values / slinch,
@@ -358,9 +403,8 @@ print(ds.daf)
 #
 # The worst and best realisation in each cell (`max`/`min` over the `realisation`
 # dimension), for the middle bridge mass and the notes' 200 slinch truck (or the
-# nearest vehicle mass in the grid). Resonance with the truck (3.2 Hz) and with the
-# critical wavelengths of the profile makes the 3 Hz bridge the worst; the spread
-# between realisations is large everywhere.
+# nearest vehicle mass in the grid). The notes give no result of this sweep; what it shows
+# is summarised below the figure.
 
 # %%
 mid = ds.sel(bridge_mass=2000.0, vehicle_mass=200.0 if QUICK else 210.0, method="nearest")
@@ -376,6 +420,36 @@ for ax, iri_val in zip(axes, [float(ds.iri[0]), float(ds.iri[-1])]):
     ax.set_ylabel("amplification (beam static)")
 axes[0].legend(fontsize=8)
 plt.show()
+
+# %%
+from IPython.display import Markdown, display  # noqa: E402
+
+others = [d for d in mid.daf.dims if d != "bridge_frequency"]
+by_f = mid.daf.mean(others).to_series()        # over IRI, waviness and realisations
+spread_mid = mid.daf.max("realisation") - mid.daf.min("realisation")
+spread_lo, spread_hi = (float(spread_mid.sel(iri=i).max()) for i in (ds.iri[0], ds.iri[-1]))
+# the amplification rises with the bridge frequency up to 3 Hz, the truck's resonance ...
+assert np.all(np.diff(by_f.loc[:3.0]) > 0), by_f
+if not QUICK:
+    # ... but the 3 Hz bridge is not the worst: every stiffer bridge gives a higher mean
+    assert np.all(by_f.loc[4.0:] > by_f.loc[3.0]), by_f
+# the spread between realisations grows with the IRI: its median over the grid's cells
+grid_spread = ds.daf.max("realisation") - ds.daf.min("realisation")
+spread_by_iri = grid_spread.median([d for d in grid_spread.dims if d != "iri"]).values
+assert np.all(np.diff(spread_by_iri) > 0), spread_by_iri
+display(Markdown(
+    f"Mean amplification over the IRIs, wavinesses and realisations ({float(mid.bridge_mass):g} "
+    f"slinch bridge, {float(mid.vehicle_mass):g} slinch truck), by bridge frequency: "
+    + ", ".join(f"{f:g} Hz {v:.3f}" for f, v in by_f.items())
+    + ". It rises up to 3 Hz, where the bridge is in resonance with the truck (3.2 Hz) and "
+    "forced by the 20 ft wavelengths at 720 in/s"
+    + ("" if QUICK else f"; the 3 Hz bridge is nevertheless not the worst: every stiffer one "
+       f"gives a higher mean (highest at {float(by_f.idxmax()):g} Hz)")
+    + ". The spread between the realisations grows with the IRI: its median over the grid's "
+    "cells is " + ", ".join(f"{v:.3f}" for v in spread_by_iri) + " at IRI "
+    + ", ".join(f"{float(i):g}" for i in ds.iri) + f" in/mi (for these masses at most "
+    f"{spread_lo:.3f} at {float(ds.iri[0]):g} in/mi, up to {spread_hi:.3f} at "
+    f"{float(ds.iri[-1]):g} in/mi)."))
 
 # %% [markdown]
 # ### Amplification over IRI and vehicle mass (worst realisation)
@@ -397,13 +471,14 @@ print(f"worst cell without lift-off (amplification {float(physical.max()):.3f}):
 # %% [markdown]
 # ## Agreement with the notes
 #
-# * **Agrees.** The phase angle has a large effect on the bridge response: at fixed IRI
-#   and waviness (and at fixed PSD) the amplification varies over a wide range (printed
-#   above), and shifting one profile along the bridge does the same. As in the notes,
-#   the waviness plot shows $w$ moving the power between long and short wavelengths at
-#   equal IRI. The conclusion stands: *analyse the individual measured profile with a
-#   vehicle-bridge model* rather than predicting amplification from IRI and $w$; hence
-#   the spread is reported (min, percentiles, max, P(IM > 33 %)), not averaged away.
+# * **Agrees.** The phase angle has a large effect on the bridge response (the numbers
+#   below, from the cells above): at fixed IRI and waviness (and at fixed PSD) the
+#   amplification varies over a range wider than the mean dynamic increment itself, and
+#   shifting one profile along the bridge does the same. As in the notes, the waviness plot
+#   shows $w$ moving the power between long and short wavelengths at equal IRI. The
+#   conclusion stands: *analyse the individual measured profile with a vehicle-bridge
+#   model* rather than predicting amplification from IRI and $w$; hence the spread is
+#   reported (min, percentiles, max, P(IM > 33 %)), not averaged away.
 # * **Differs.** The numbers are not the notes' (they give plots, no values): our
 #   profiles are new random draws (seeded), scaled to the IRI of the 240 ft the truck
 #   actually crosses; the notes' generator had a known spectral taper (see the data
@@ -414,5 +489,21 @@ print(f"worst cell without lift-off (amplification {float(physical.max()):.3f}):
 #   Cells with wheel lift-off are counted and flagged, not silently kept.
 
 # %%
+studies = {"random phases, constant IRI": mc.daf.values, "random phases, constant PSD":
+           np.asarray(res_c["daf"]), "one profile shifted 0-100 ft": pos.daf.values.ravel(),
+           "one profile, random shifts": mc_pos.daf.values}
+p_exceed = float(summary.loc["im", "P(IM > 33%)"])
+# notes, "Phase Angle": "the phase angle of the profile can have a large effect on bridge
+# response", and the profile shifted on the bridge gives "large variation" -- in each study
+# the range of the amplification exceeds its mean dynamic increment (DAF - 1); at one IRI and
+# w the phases alone decide whether the IM exceeds AASHTO's 33 %
+for name, d in studies.items():
+    assert np.ptp(d) > np.mean(d) - 1, (name, np.ptp(d), np.mean(d))
+assert 0 < p_exceed < 1, p_exceed
+display(Markdown("\n".join(
+    f"* {name}: amplification {d.min():.3f} to {d.max():.3f} (range {np.ptp(d):.3f}; mean "
+    f"dynamic increment {np.mean(d) - 1:.3f})" for name, d in studies.items())
+    + f"\n\nAt IRI {IRI_PHASE:g} in/mi and w = {W_PHASE:g}, {p_exceed:.0%} of the random-phase "
+    "profiles exceed AASHTO's 33 % (IM), the others do not."))
 print(f"notebook ran in {time.perf_counter() - T0:.1f} s "
       f"({'quick' if QUICK else 'full'} mode)")

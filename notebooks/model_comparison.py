@@ -78,6 +78,12 @@ print(f"EI = {EI / (lbf * inch**2):.5g} lb in^2, mass {MBAR * L / slinch:.0f} sl
       f"truck {truck.weight / kip:.1f} kip, {truck.frequencies[0]:.2f} Hz")
 for name, b in models.items():
     print(f"{name:>28}: f = {np.round(b.frequencies[:4], 3).tolist()} Hz")
+# the notes' parameter block ("IRI and ISO 8608", before "Next: look at the simple models"):
+# every model's first frequency is fnb = 2.08 Hz (two equal spans too, the text below), the
+# truck's fnv = 2.8 Hz; the double sprung mass carries the first mode's modal mass, 1160 slinch
+assert all(abs(b.frequencies[0] / FNB - 1) < 1e-3 for b in models.values())
+assert abs(truck.frequencies[0] / FNV - 1) < 1e-9
+assert round(models["double sprung mass"].modal_mass[0] / slinch) == 1160
 
 # %% [markdown]
 # The double sprung mass is `vb.LumpedBridge`: the first mode's modal mass
@@ -175,6 +181,12 @@ print(f"static midspan flexibility (span 1): simply supported {flex_ss / (inch /
 for j, (f, share) in enumerate(zip(two.frequencies, modal / exact)):
     if share > 1e-3:
         print(f"  mode {j + 1} ({f:.2f} Hz): {100 * share:.1f} % of the static deflection")
+# the text above: continuity gives 23/1536 instead of 1/48 (72 %); the antisymmetric mode 1
+# carries about 70 % of the static deflection, the symmetric mode 2 (3.25 Hz) most of the rest
+assert abs(exact / flex_ss - 23 / 32) < 1e-3 and round(exact / flex_ss, 2) == 0.72
+share = modal / exact
+assert abs(share[0] - 0.7) < 0.05 and round(two.frequencies[1], 2) == 3.25
+assert share[1] > 0.5 * (1 - share[0])
 
 # %%
 p = profiles[0]
@@ -209,11 +221,30 @@ from IPython.display import Markdown, display  # noqa: E402
 m = summary["mean DAF"]
 cut = "2-span FE beam, 1 mode"
 cut_worse = np.maximum(table[cut], table["2-span span 2, FE beam, 1 mode"]).mean()
+dsm_ratio = m["double sprung mass"] / m[one_ref]
+beam_err = m["SS beam, 1 mode"] / m[one_ref] - 1
+
+# notes, "IRI and ISO 8608 / Summary": "the inability of a double sprung mass to predict
+# dynamic amplification" -- a suddenly applied load, DAF near 2 (within 0.2), over 25 % above
+# the reference on average
+assert abs(m["double sprung mass"] - 2) < 0.2 and dsm_ratio > 1.25, m
+# ... "A more complex model (beam model) can accurately predict amplification for
+# single-span bridges": within 2 % of the one-span reference on average
+assert abs(beam_err) < 0.02, beam_err
+# ... "but tend to underestimate amplification for a 2-span structure": below the two-span
+# bridge's worse span on average, by more than twice its single-span error; the text above:
+# the continuous bridge's DAF is larger than the single span's
+assert 1 - under.mean() > 2 * abs(beam_err), under.mean()
+assert worse_span.mean() > m[one_ref]
+# the text above: the two-span model cut to its antisymmetric mode gives far too small
+# deflections -- a DAF below 1 on its worse span
+assert cut_worse < 1, cut_worse
 display(Markdown(
     f"This run ({len(profiles)} profiles: w = {WAVINESS[0]:g} to {WAVINESS[-1]:g}, "
     f"{REALISATIONS} phase sets each, IRI {IRI_TARGET:g} in/mi, {SPEED / inch:.0f} in/s; "
     f"DAF the largest downward deflection over the exact static): mean DAF double sprung "
-    f"mass {m['double sprung mass']:.3f}, SS beam {m['SS beam, 1 mode']:.3f}, 1-span FE "
+    f"mass {m['double sprung mass']:.3f} ({100 * (dsm_ratio - 1):+.0f} % against the 1-span "
+    f"reference), SS beam {m['SS beam, 1 mode']:.3f} ({100 * beam_err:+.1f} %), 1-span FE "
     f"reference {m[one_ref]:.3f}; two-span reference {m[two_ref]:.3f} (span 1) and "
     f"{m['2-span span 2, FE beam (reference)']:.3f} (span 2, max "
     f"{summary.loc['2-span span 2, FE beam (reference)', 'max DAF']:.3f}); the SS beam "

@@ -140,9 +140,15 @@ print("mean DAF (rows IRI in/mi, columns w):")
 print(mean.round(3).to_string())
 print("\n95th percentile DAF:")
 print(p95.round(3).to_string())
-worst_w = float(mean.mean(axis=0).idxmax())
+mean_w = mean.mean(axis=0)                                 # over the IRIs
+se_w = np.sqrt((by_w.sem().unstack("waviness") ** 2).sum(axis=0)) / len(mean)
+worst_w = float(mean_w.idxmax())
+# the wavinesses whose mean is within twice the standard error of the difference of the worst
+near_w = [float(w) for w in WAVINESSES
+          if mean_w[worst_w] - mean_w[w] <= 2 * np.hypot(se_w[worst_w], se_w[w])]
 worst_each = {float(i): float(mean.loc[i].idxmax()) for i in mean.index}
 power_by_w = table.groupby("waviness")["critical_power"].median()
+power_cells = table.groupby(["iri", "waviness"])["critical_power"].median().unstack("waviness")
 
 fig, ax = plt.subplots(figsize=(6, 3.5))
 for iri in IRIS:
@@ -157,22 +163,59 @@ plt.show()
 # %%
 strength = ("strong" if abs(rho) >= 0.7 else "moderate" if abs(rho) >= 0.4 else "weak")
 spread = table.groupby(["iri", "waviness"])["daf"].agg(lambda d: d.max() - d.min())
+# the power at n_b against the IRI, log-log over every crossing: 2 if it grows as its square
+iri_exponent = float(np.polyfit(np.log(table["iri"][ok]), np.log(power[ok]), 1)[0])
+# within a cell (one IRI and w: only the phases differ) the power ranks the DAFs far less well
+rho_cell = float(np.mean([pearson(rank(g["critical_power"]), rank(g["daf"]))
+                          for _, g in table.groupby(["iri", "waviness"])]))
+range_cell = spread.groupby("iri").median()                   # phases, at one IRI
+range_w = mean.max(axis=1) - mean.min(axis=1)                 # waviness, at one IRI
+lowest_w = min(WAVINESSES)
+
+# the notes' "limited parametric study": DAF against the power at n = fnb/vel -- here strongly
+# correlated, and better than with the IRI
+assert rho >= 0.7 and rho > rho_iri, (rho, rho_iri)
+# the power grows with the IRI as its square (exponent within 0.1 of 2); at every IRI it is
+# lowest at the lowest waviness
+assert abs(iri_exponent - 2) < 0.1, iri_exponent
+assert all(power_cells.idxmin(axis=1) == lowest_w), power_cells
+# the notes' caveat ("perhaps no longer relevant due to the impact of phase"): at every IRI
+# the phases move the DAF more than the waviness does, and within a cell the power at n_b
+# ranks the DAFs less than half as well as over all crossings
+assert all(range_cell > range_w), (range_cell, range_w)
+assert rho_cell < 0.5 * rho, rho_cell
+# the notes' blank, "waviness (w) equal to (highest response)": at every IRI the lowest w gives
+# the lowest mean DAF; the worst w is at the long-wave end, w = 3.5 in the full run, with
+# w = 3 within the sampling error
+assert all(mean.idxmin(axis=1) == lowest_w) and worst_w >= 2.5, mean
+if not QUICK:
+    assert worst_w == 3.5 and near_w == [3.0, 3.5], (worst_w, near_w)
+
+near_text = ", ".join(f"{w:g}" for w in near_w)
 display(Markdown(f"""
 * **Correlation.** Over {ok.sum()} crossings the DAF and the power at $n_b$ are
   {strength}ly correlated: Spearman $\\rho$ = {rho:.2f}, Pearson $r$ = {r_log:.2f} against
-  $\\log_{{10}}$ of the power (with the crossed road's IRI, $\\rho$ = {rho_iri:.2f}). The
-  power at $n_b$ grows with the IRI (as its square) and, at equal IRI,
-  {"rises" if power_by_w.iloc[-1] > power_by_w.iloc[0] else "falls"} with $w$ (median power
-  {power_by_w.iloc[0]:.2e} m³ at w = {power_by_w.index[0]:g}, {power_by_w.iloc[-1]:.2e} m³
-  at w = {power_by_w.index[-1]:g}): scaling to one IRI gives the longer-wave profiles more
-  amplitude at the {1 / n_b / ft:.0f} ft the bridge responds to.
+  $\\log_{{10}}$ of the power (with the crossed road's IRI, $\\rho$ = {rho_iri:.2f}): the power
+  at $n_b$ ranks the DAFs better than the IRI does. The power at $n_b$ grows with the IRI as
+  its square (log-log slope {iri_exponent:.2f}) and, at equal IRI, is lowest at
+  w = {lowest_w:g} at every IRI (median power over all IRIs: {", ".join(
+      f"{v:.2e} m³ at w = {w:g}" for w, v in power_by_w.items())}): scaling to one IRI
+  gives the longer-wave profiles more amplitude at the {1 / n_b / ft:.0f} ft the bridge
+  responds to.
 * **Phase.** At one IRI and $w$ the DAF still spans up to {spread.max():.2f} between
-  realisations (the largest range over the cells), which no spectral parameter can
-  predict -- the notes' own caveat ("perhaps no longer relevant due to the impact of
+  realisations (the largest range over the cells); at every IRI the median range within a
+  cell ({", ".join(f"{v:.2f}" for v in range_cell)}) is larger than the range of the mean
+  DAF over the wavinesses ({", ".join(f"{v:.2f}" for v in range_w)}). The IRI and $w$ of a
+  cell cannot predict that spread, and the realised power at $n_b$ ranks the DAFs within a
+  cell only weakly (Spearman $\\rho$ {rho_cell:.2f} on average, against {rho:.2f} over all
+  crossings) -- the notes' own caveat ("perhaps no longer relevant due to the impact of
   phase").
 * **Worst waviness.** Averaged over the IRIs the highest mean DAF is at
-  **w = {worst_w:g}** (per IRI: {", ".join(f"{i:g} in/mi: {w:g}" for i, w in
-  worst_each.items())}). This fills the notes' blank "waviness (w) equal to (highest
-  response)" for this bridge and truck{" (quick mode: few realisations)" if QUICK else ""}.
+  **w = {worst_w:g}** ({mean_w[worst_w]:.3f}; per IRI: {", ".join(
+      f"{i:g} in/mi: {w:g}" for i, w in worst_each.items())}); within twice the standard error
+  of the difference of it: w = {near_text}. At every IRI the lowest waviness, w = {lowest_w:g},
+  gives the lowest mean DAF. This fills the notes' blank "waviness (w) equal to (highest
+  response)" for this bridge and truck with the long-wave end of the range, w = {near_text},
+  rather than one value{" (quick mode: few realisations)" if QUICK else ""}.
 """))
 print(f"notebook ran in {time.perf_counter() - T0:.1f} s ({'quick' if QUICK else 'full'} mode)")

@@ -80,6 +80,8 @@ print(f"{measured.name}: {len(measured)} samples at {measured.dx / inch:.5f} in,
 
 # %%
 profile = measured.extend(after=1 * ft)
+if REAL:   # the text above: 1679.1 in of the 1680 in span, 0.9 in short
+    assert round(measured.end / inch, 1) == 1679.1 and round((L - measured.end) / inch, 1) == 0.9
 
 fig, ax = plt.subplots(figsize=(8, 2.5))
 ax.plot(profile.distance / ft, profile.elevation / inch)
@@ -93,7 +95,7 @@ plt.show()
 # (`dt=None`) the 1-mode crossing has nodes only at the profile samples, and the contact
 # force and vehicle acceleration -- which jump at every sample, where the profile rate
 # does -- are recorded only on the right of each jump: their peaks, reached just before a
-# sample, are missed (by about 5 % for the acceleration here).
+# sample, are missed (by about 4 % for the acceleration here, printed below).
 
 # %%
 ss = vb.examples.notes_bridge_140ft()
@@ -123,6 +125,21 @@ table = pd.concat([pd.DataFrame({f"vbictl {k}": extremes(r) for k, r in runs.ite
 table["vbictl % error"] = 100 * (table["vbictl FE"] - table["vbictl SS"]) / table["vbictl FE"]
 table["notes % error"] = 100 * (table["notes FE"] - table["notes SS"]) / table["notes FE"]
 print(table.round(4).to_string())
+# the maxima all occur well before the run-out (the text above): more than 10 ft before the
+# record's end
+for r in runs.values():
+    for series, pick in ((r.displacement, np.argmin), (r.vehicle_acceleration, np.argmin),
+                         (r.contact_force, np.argmax)):
+        assert r.position[pick(series)] < measured.end - 10 * ft
+
+# With the default step the 1-mode crossing has nodes only at the profile samples (the text
+# above): its acceleration peak, reached just before a sample, is missed by about 4 %
+coarse = vb.crossing_response(ss, truck, profile, SPEED, start=START)
+missed = 100 * (1 - coarse.vehicle_acceleration.min() / runs["SS"].vehicle_acceleration.min())
+print(f"default step: peak vehicle acceleration {coarse.vehicle_acceleration.min() / inch:.1f} "
+      f"in/s^2, {missed:.1f} % below the 1/8-sample step's")
+if REAL:
+    assert round(missed) == 4, missed
 
 # %%
 static = runs["SS"].static_displacement("beam")
@@ -163,17 +180,22 @@ def euler_crossing(bridge, vehicle, profile, speed, **kw):
                       "contact force (lb)": h["contact_force"].max() / lbf})
 
 
+EULER_SUBSTEPS = 5 if QUICK else 20
 euler = pd.DataFrame({
     "vbictl SS (RK4, v phi' q)": extremes(runs["SS"]),
     "Euler dt=dx/v, no v phi' q": euler_crossing(ss, truck, profile, SPEED, start=START),
-    "Euler dt=dx/v/20, no v phi' q": euler_crossing(ss, truck, profile, SPEED, start=START,
-                                                    substeps=5 if QUICK else 20),
+    f"Euler dt=dx/v/{EULER_SUBSTEPS}, no v phi' q": euler_crossing(
+        ss, truck, profile, SPEED, start=START, substeps=EULER_SUBSTEPS),
     "notes SS": notes["notes SS"]})
 print(euler.round(4).to_string())
 d = euler.loc["bridge displacement (in)"]
 print("forward Euler at dt = dx/v raises the peak deflection by "
       f"{100 * (d.iloc[1] / d.iloc[0] - 1):.1f} %"
       f" ({d.iloc[0]:.4f} -> {d.iloc[1]:.4f} in; notes {d.iloc[3]:.4f} in)")
+# the text above: dt = dx/v is 1.37 ms; forward Euler inflates the undamped bridge's
+# response, less so at a fraction of the step
+assert round(measured.dx / SPEED * 1e3, 2) == 1.37
+assert d.iloc[1] < d.iloc[2] < d.iloc[0] + 1e-4 * inch, d
 
 # %% [markdown]
 # **Vehicle acceleration.** The body acceleration is $-f/m$ with
@@ -192,6 +214,8 @@ averaged = vb.crossing_response(ss, truck, smooth, SPEED, dt=DT, start=START)
 sens = pd.DataFrame({"raw profile": extremes(runs["SS"]),
                      "250 mm moving average": extremes(averaged)})
 print(sens.round(4).to_string())
+# the text above: the moving average leaves the bridge response unchanged (under 0.1 %)
+assert abs(sens.iloc[0, 1] / sens.iloc[0, 0] - 1) < 1e-3, sens
 
 # %% [markdown]
 # ## All five measured spans
@@ -218,6 +242,11 @@ for k in SPANS:
                          "DAF SS, notes' window": r_ss.daf(static="beam", window="notes"),
                          "lift-off": r_ss.lift_off or r_fe.lift_off}
 spans = pd.DataFrame(rows).T.infer_objects()
+if REAL:   # the text above: five spans, 2 to 6, each 139.9 ft at 25 mm
+    assert list(spans.index) == [f"span {k}" for k in SPANS]
+    assert all(round(vb.datasets.load_profile(f"i76/I76-span{k}.csv").length / ft, 1) == 139.9
+               and round(vb.datasets.load_profile(f"i76/I76-span{k}.csv").dx, 4) == 0.025
+               for k in SPANS)
 if len(spans):
     print(spans.round(3).to_string())
     fig, ax = plt.subplots(figsize=(6, 3))
@@ -234,7 +263,8 @@ else:
 # %% [markdown]
 # ## Agreement with the notes
 #
-# The summary below is written from this run's numbers (the table and cells above).
+# The summary below is written from this run's numbers (the table and cells above); the
+# asserts in the same cell stop the notebook if a statement no longer holds.
 
 # %%
 from IPython.display import Markdown, display  # noqa: E402
@@ -249,8 +279,37 @@ disp, acc, force = (table.loc[k] for k in table.index)
 daf_ss = runs["SS"].daf(static="beam")
 euler_d = euler.loc["bridge displacement (in)"].iloc[1]
 acc_avg = sens.loc["vehicle acceleration (in/s^2)", "250 mm moving average"]
-disp_avg = sens.loc["bridge displacement (in)", "250 mm moving average"]
 ss_vs_fe = pct(disp["vbictl SS"], disp["vbictl FE"])
+force_ss_fe = pct(force["vbictl SS"], force["vbictl FE"])
+fe_disp, fe_force = (pct(x["vbictl FE"], x["notes FE"]) for x in (disp, force))
+notes_disp_err, notes_force_err = (pct(x["notes SS"], x["notes FE"]) for x in (disp, force))
+euler_gap, rk4_gap = pct(euler_d, disp["notes SS"]), pct(disp["vbictl SS"], disp["notes SS"])
+acc_ss_fe, acc_notes = pct(acc["vbictl SS"], acc["vbictl FE"]), pct(acc["notes SS"],
+                                                                     acc["notes FE"])
+moved = {k: abs(pct(sens.loc[k, "250 mm moving average"], sens.loc[k, "raw profile"]))
+         for k in sens.index}
+
+if REAL:
+    # notes, "Compare state-space model with FE model ...": SS vs FE -4.0 % (displacement)
+    # and -4.4 % (contact force), "sufficient" -- ours within less than that
+    assert abs(ss_vs_fe) < abs(notes_disp_err) and abs(force_ss_fe) < abs(notes_force_err)
+    # the notes' FE maxima, -0.4527 in and 124297 lb: vbictl's FE within 0.2 % and 1.8 %
+    # (to the digits this summary writes)
+    assert round(abs(fe_disp), 1) <= 0.2 and round(abs(fe_force), 1) <= 1.8, (fe_disp, fe_force)
+    # the notes' SS -0.4708 in (DAF 2.13): ours lower; the notes' forward Euler without
+    # v phi' q closes over 90 % of the gap
+    assert daf_ss < -disp["notes SS"] / (static / inch)
+    assert abs(euler_gap) < 0.1 * abs(rk4_gap), (euler_gap, rk4_gap)
+    # with an accurate integrator SS is below FE (the notes: 4 % above)
+    assert ss_vs_fe < 0 < notes_disp_err
+    # vehicle acceleration: SS and FE agree (under a fifth of the notes' 28 % gap); the 250 mm
+    # average alone moves it by more than the notes' SS-FE gap, the bridge displacement by
+    # under 0.1 %: the acceleration is the least robust of the three
+    assert abs(acc_ss_fe) < abs(acc_notes) / 5
+    assert abs(acc_avg - acc["vbictl SS"]) > abs(acc["notes SS"] - acc["notes FE"])
+    assert moved["bridge displacement (in)"] < 0.1
+    assert max(moved, key=moved.get) == "vehicle acceleration (in/s^2)"
+
 summary = rf"""
 {"I-76 span 3" if REAL else "**Generated stand-in profile -- not comparable with the notes.**"}
 ({"full" if not QUICK else "quick"} run), vbictl SS / FE: bridge displacement
@@ -261,25 +320,27 @@ summary = rf"""
 {force["notes FE"]:.0f}).
 
 * **Bridge displacement and contact force**: the 1-mode SS model is within
-  {abs(ss_vs_fe):.1f} % (displacement) and {abs(pct(force["vbictl SS"], force["vbictl FE"])):.1f} %
-  (contact force) of the FE beam, and vbictl's FE values are within
-  {abs(pct(disp["vbictl FE"], disp["notes FE"])):.1f} % and
-  {abs(pct(force["vbictl FE"], force["notes FE"])):.1f} % of the notes' FE: the notes' conclusion
-  that the SS model is "sufficient for approximating the contact force and bridge
-  response" holds. The DAF (beam reference $WL^3/48EI$ = {static / inch:.4f} in) is
-  {daf_ss:.2f}, against the notes' {-disp["notes SS"] / (static / inch):.2f}.
+  {abs(ss_vs_fe):.1f} % (displacement) and {abs(force_ss_fe):.1f} % (contact force) of the FE
+  beam -- closer than the notes' {abs(notes_disp_err):.1f} % and {abs(notes_force_err):.1f} % --
+  and vbictl's FE values are within {abs(fe_disp):.1f} % and {abs(fe_force):.1f} % of the
+  notes' FE: the notes' conclusion that the SS model is "sufficient for approximating the
+  contact force and bridge response" holds. The DAF (beam reference $WL^3/48EI$ =
+  {static / inch:.4f} in) is {daf_ss:.2f}, against the notes'
+  {-disp["notes SS"] / (static / inch):.2f}.
 * **SS displacement, vbictl vs notes ({disp["vbictl SS"]:.4f} vs {disp["notes SS"]:.4f} in)**: the
   notes' SS integration. Forward Euler at $\Delta t = \Delta x/v$ without $v\varphi' q$ gives
-  {euler_d:.4f} in, {abs(pct(euler_d, disp["notes SS"])):.1f} % from the notes' value. With an
+  {euler_d:.4f} in, {abs(euler_gap):.1f} % from the notes' value (against {abs(rk4_gap):.1f} %
+  with vbictl's integration). With an
   accurate integrator the SS model is {"below" if ss_vs_fe < 0 else "above"} FE by
   {abs(ss_vs_fe):.1f} % (the point load's higher-mode deflection), not
   {abs(pct(disp["notes SS"], disp["notes FE"])):.0f} % above it.
 * **Vehicle acceleration**: SS and FE agree with each other in vbictl
-  ({acc["vbictl SS"]:.0f} vs {acc["vbictl FE"]:.0f} in/s²) because the vehicle is the same; the
+  ({acc["vbictl SS"]:.0f} vs {acc["vbictl FE"]:.0f} in/s², {abs(acc_ss_fe):.1f} % apart)
+  because the vehicle is the same; the
   notes' {abs(pct(acc["notes SS"], acc["notes FE"])):.0f} % gap is about the profile-rate input,
   not the bridge model: a 250 mm moving average of the profile alone moves the peak from
   {acc["vbictl SS"]:.0f} to {acc_avg:.0f} in/s² (the notes' FE: {acc["notes FE"]:.0f}), while the
-  bridge displacement moves by {abs(pct(disp_avg, disp["vbictl SS"])):.1f} %. The acceleration
-  is the least robust of the three.
+  bridge displacement moves by {moved["bridge displacement (in)"]:.2f} % (the contact force by
+  {moved["contact force (lb)"]:.1f} %). The acceleration is the least robust of the three.
 """
 display(Markdown(summary))

@@ -80,6 +80,13 @@ V200 = 55 * mph
 x = np.arange(0.0, L200 + 2 * ft, DX)
 harmonic = vb.Profile(0.02 * ft * np.sin(2 * np.pi * x / (30 * ft)), dx=DX, name="30 ft harmonic")
 print(f"forcing frequency of 30 ft at 55 mph: {vb.forcing_frequency(V200, 30 * ft):.2f} Hz")
+# the text above (and below): literally 0.04 Hz, deflecting by feet; read in kip/ft^2 1.35 Hz;
+# the critically damped 0.285 Hz vehicle; 30 ft at 55 mph forces at 2.7 Hz
+assert round(literal.frequencies[0], 2) == 0.04
+assert literal.static_deflection(truck200.weight, static="beam") > 1 * ft
+assert round(bridge200.frequencies[0], 2) == 1.35
+assert round(truck200.frequencies[0], 3) == 0.285 and truck200.damping_ratio == 1.0
+assert round(vb.forcing_frequency(V200, 30 * ft), 1) == 2.7
 
 
 # %% [markdown]
@@ -164,6 +171,19 @@ plt.show()
 ratio = table200["max down deflection (in)"] / table200.loc["SS 1 mode", "max down deflection (in)"]
 print("deflection relative to SS 1 mode:", ratio.round(4).to_dict())
 
+
+def check_models(ratio, within):
+    """The text's claims on a table's deflections relative to SS 1 mode: FE 1 mode equal to
+    the mesh accuracy (0.1 %), every model with more modes deflecting more (the point load's
+    higher modes), by less than ``within`` (a fraction)."""
+    assert abs(ratio["FE 1 mode"] - 1) < 1e-3, ratio
+    more = ratio.drop(["SS 1 mode", "FE 1 mode"])
+    assert np.all(more > 1) and np.all(more - 1 < within), ratio
+
+
+# "Agreement with the notes" below: the 200 ft set within about 1 % (to the digit written)
+check_models(ratio, 0.015)
+
 # %% [markdown]
 # ## The 140 ft set on the validation profile
 #
@@ -191,8 +211,8 @@ truck = vb.examples.notes_test_truck()
 base140 = vb.examples.notes_bridge_140ft()
 bridges140 = models(L140, base140.EI, base140.mass_per_length)
 with warnings.catch_warnings():
-    # On this class C road the 200 slinch truck's contact force goes negative briefly (on
-    # the approach): the linear model -- the notes' and ours -- keeps the wheel on the road.
+    # On this class C road the 200 slinch truck's contact force goes negative briefly (mostly
+    # on the approach): the linear model -- the notes' and ours -- keeps the wheel on the road.
     warnings.simplefilter("ignore", vb.LiftOffWarning)
     runs140 = {name: cross(b, truck, road, vb.examples.NOTES_SPEED, bridge_start=START)
                for name, b in bridges140.items()}
@@ -209,6 +229,18 @@ print("max contact force over the whole crossing (kip), approach included:",
 spread = table140["max contact force on the span (kip)"].agg(np.ptp)
 print(f"spread of the on-span contact-force peak over the models: {spread:.3f} kip, of the "
       f"whole-crossing peak: {np.ptp(list(whole.values())):.3f} kip")
+# "Agreement with the notes" below: the 140 ft set within a few (under 3) per cent
+check_models(table140["max down deflection (in)"]
+             / table140.loc["SS 1 mode", "max down deflection (in)"], 0.03)
+# the text below: over the whole crossing the contact force peaks on the approach, the same
+# for every model; on the span the models' peaks differ by under a tenth of the force's
+# dynamic part (the profile under the wheel decides it); the lift-off is on the approach
+on_span_peak = table140["max contact force on the span (kip)"]
+assert np.ptp(list(whole.values())) < 1e-6 and min(whole.values()) > on_span_peak.max()
+assert spread < 0.1 * (on_span_peak.min() - truck.weight / kip), spread
+lift_on_span = int(np.sum(r.position[r.lift_off_indices] >= START))
+if r.lift_off:   # mostly on the approach (the summary below)
+    assert lift_on_span < 0.5 * r.lift_off_indices.size, lift_on_span
 
 # %%
 fig, ax = plt.subplots(figsize=(8, 4))
@@ -255,6 +287,7 @@ print(f"road: {'smooth' if ref_road is None else '30 ft harmonic'}; max deflecti
       f"{fast.max_displacement / inch:.6f} in, reference {ref.max_displacement / inch:.6f} in")
 print(f"largest difference: deflection {err:.2e} of the peak, contact force {err_f:.2e} of W; "
       f"time fast {t_fast:.2f} s, reference {t_ref:.1f} s")
+assert err < 1e-6   # "Agreement with the notes" below: to about 1e-6 of the peak deflection
 # The contact-force difference on the sampled profile is the one-sided value at the nodes,
 # where the profile rate jumps; the deflection (a state) has no such jump.
 
@@ -314,13 +347,27 @@ with warnings.catch_warnings():
 print(euler140.round(4).to_string())
 
 # %%
+euler_pct = {}
 for name, tab in (("200 ft", euler200), ("140 ft", euler140)):
     d = tab["max down deflection (in)"]
     rk = d.iloc[0]
+    euler_pct[name] = (100 * (d.iloc[1] / rk - 1), 100 * (d.iloc[3] / rk - 1),
+                       100 * (d.iloc[4] / d.iloc[3] - 1))
     print(f"{name}: forward Euler at dt=dx/v changes the peak deflection by "
-          f"{100 * (d.iloc[1] / rk - 1):+.2f} %; at dt/{SUBSTEPS} by "
-          f"{100 * (d.iloc[3] / rk - 1):+.2f} %; dropping v phi' q (at dt/{SUBSTEPS}) by "
-          f"{100 * (d.iloc[4] / d.iloc[3] - 1):+.2f} %")
+          f"{euler_pct[name][0]:+.2f} %; at dt/{SUBSTEPS} by {euler_pct[name][1]:+.2f} %; "
+          f"dropping v phi' q (at dt/{SUBSTEPS}) by {euler_pct[name][2]:+.2f} %")
+# "Agreement with the notes" below: forward Euler pumps energy into the bridge mode, more on
+# the 140 ft set (the larger omega dt) and far less at dt/SUBSTEPS; dropping v phi' q matters
+# much less, well under 1 % (here: under 0.5 %) on both sets
+for e_dt, e_sub, e_conv in euler_pct.values():
+    assert 0 < e_sub < e_dt / 5 and abs(e_conv) < min(0.5, e_dt), euler_pct
+assert euler_pct["140 ft"][0] > euler_pct["200 ft"][0]
+# ... "a few per cent on the 140 ft set over its 7.7 s run on 25 mm samples" (the full run's
+# spacing; quick mode's 75 mm gives more)
+r140 = runs140["SS 1 mode"]
+assert round(r140.time[-1] - r140.time[0], 1) == 7.7
+if not QUICK:
+    assert 1 < euler_pct["140 ft"][0] < 5, euler_pct
 
 # %% [markdown]
 # ## Agreement with the notes
@@ -360,9 +407,11 @@ for label, tab, eul in (("200 ft set", table200, euler200), ("140 ft set", table
         f"({100 * (dm / d1 - 1):+.1f} %); forward Euler at $\\Delta t = \\Delta x/v$ "
         f"{100 * (e.iloc[1] / e.iloc[0] - 1):+.1f} % peak deflection, dropping "
         f"$v\\varphi' q$ (at $\\Delta t/{SUBSTEPS}$) {100 * (e.iloc[4] / e.iloc[3] - 1):+.2f} %.")
-lift = runs140["SS 1 mode"].lift_off
+r = runs140["SS 1 mode"]
+lift = r.lift_off
 display(Markdown(
     f"This run ({'quick: 75 mm samples, where the Euler error is larger' if QUICK else 'full'}"
     "):\n\n" + "\n".join(f"* {t}" for t in lines)
-    + ("\n\nThe 140 ft set has brief wheel lift-off on the class C approach (the linear "
+    + (f"\n\nThe 140 ft set has brief wheel lift-off, mostly on the class C approach "
+       f"({r.lift_off_indices.size} steps, {lift_on_span} of them on the span; the linear "
        "model, like the notes', keeps the wheel on the road)." if lift else "")))

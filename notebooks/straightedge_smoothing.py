@@ -134,6 +134,8 @@ print(f"original profile: max deflection {original.max_displacement / inch:.4f} 
       f"(notes' window, entry to 0.55 L: {original.daf(static='beam', window='notes'):.3f}); "
       f"starting in equilibrium on the first slope: {original_slope.daf(static='beam'):.3f}")
 print(f"static beam deflection WL^3/48EI = {original.static_displacement('beam') / inch:.4f} in")
+if REAL:   # the approach (above): on the measured profile the two starts differ "a little"
+    assert abs(original.daf("beam") - original_slope.daf("beam")) < 0.05
 
 # %% [markdown]
 # ## Straightedge check of the original
@@ -204,8 +206,11 @@ results.round(3)
 # %%
 free = vb.grind(profile, 10 * ft, inch / 8, method="unconstrained")
 machine_cut = ground["1/8 in / 10 ft", "optimal"]
+cut_stats = {}
 for label, g in (("unconstrained", free), ("machine-cut", machine_cut)):
     r = cross(g.profile)
+    cut_stats[label] = {"daf": r.daf("beam"), "min_contact": r.contact_force.min(),
+                        "sag": vb.DEFAULT_MACHINE.excess_sag(profile, g.profile)}
     print(f"{label:14s}: removed {g.volume / inch**2:6.2f} in^2, steepest slope "
           f"{np.max(np.abs(np.diff(g.profile.elevation))) / profile.dx:.3f} (road "
           f"{np.max(np.abs(np.diff(profile.elevation))) / profile.dx:.3f}), IRI "
@@ -214,6 +219,13 @@ for label, g in (("unconstrained", free), ("machine-cut", machine_cut)):
           f"{vb.DEFAULT_MACHINE.excess_sag(profile, g.profile) / inch:.3f} in, amplification "
           f"{r.daf('beam'):.3f}, min contact {r.contact_force.min() / (1000 * lbf):.1f} kip"
           f"{' (lift-off)' if r.lift_off else ''}")
+# the text above: the unconstrained grind meets the spec with less material but leaves
+# notches (excess sag > 0, none on the machine-cut surface), whose slope steps reach the
+# damper as force steps (a lower least contact force)
+assert free.check().passed and free.volume < machine_cut.volume
+assert cut_stats["machine-cut"]["sag"] < 1e-9 * inch < cut_stats["unconstrained"]["sag"]
+if REAL:
+    assert cut_stats["unconstrained"]["min_contact"] < cut_stats["machine-cut"]["min_contact"]
 worst = int(np.argmax(free.depth))
 window = slice(max(0, worst - 60), worst + 60)
 fig, ax = plt.subplots(figsize=(9, 3))
@@ -309,10 +321,17 @@ plt.show()
 # %%
 print("largest amplitude (in) of a sinusoid that passes 1/8 in on a rolling straightedge")
 print("wavelength   " + "   ".join(f"{ls:2d} ft edge" for ls in (10, 16, 20)))
+passes = {}
 for lam in (10, 20, 24, 40, 60):
     gains = [1 - np.cos(np.pi * ls / lam) for ls in (10, 16, 20)]
+    passes[lam] = dict(zip((10, 16, 20), gains))
     print(f"{lam:6d} ft   " + "   ".join(f"{0.125 / g:10.3f}" if g > 1e-9 else f"{'any':>10s}"
                                          for g in gains))
+# the text above: v/f_b = 20 ft; at 20-24 ft a 10 ft edge lets through two to two and a half
+# times the amplitude a 20 ft edge does; a 20 ft edge cannot see a 10 ft wavelength
+assert round(vb.critical_wavelength(bridge.frequencies[0], SPEED) / ft, 6) == 20
+assert [round(passes[lam][20] / passes[lam][10], 1) for lam in (20, 24)] == [2.0, 2.5]
+assert passes[10][20] < 1e-9
 
 # %% [markdown]
 # ### Cut edges, tyre contact and lift-off
@@ -335,13 +354,21 @@ def envelope(p, base=0.25):
 
 steepest = np.max(np.abs(np.diff(profile.elevation))) / profile.dx
 print(f"steepest slope between samples: original {steepest:.3f}")
+env_change, cut_slopes = [], []
 for (label, method), g in ground.items():
     slope = np.max(np.abs(np.diff(g.profile.elevation))) / profile.dx
     r = cross(envelope(g.profile))
+    env_change.append(abs(r.daf("beam") - responses[label, method].daf("beam")))
+    cut_slopes.append(slope)
     print(f"{label:16s} {method:9s}: steepest {slope:.3f}; with 250 mm averaging "
           f"amplification {r.daf('beam'):.3f} (raw {responses[label, method].daf('beam'):.3f}), "
           f"min contact {r.contact_force.min() / (1000 * lbf):6.1f} kip"
           f"{' (lift-off)' if r.lift_off else ''}")
+# the text above: the machine-cut grinds' steepest slope is below the road's, and the 250 mm
+# average changes nothing that matters (at most 0.01 in amplification)
+assert max(cut_slopes) < steepest
+if REAL:
+    assert max(env_change) < 0.01, env_change
 
 # %% [markdown]
 # ### Sensitivity: the start condition, and the sliding straightedge
@@ -363,6 +390,8 @@ if not QUICK:
     r = cross(g.profile)
     print(f"sliding 1/8 in / 10 ft, optimal: amplification {r.daf('beam'):.3f}, removed "
           f"{g.volume / inch**2:.2f} in^2, max depth {g.max_depth / inch:.3f} in")
+    # the text above: the sliding straightedge is stricter -- more material than rolling
+    assert g.volume > machine_cut.volume
 
 # %% [markdown]
 # ## Grinding for the bridge instead of for a specification
@@ -401,33 +430,99 @@ cplt = res.plot(title="I-76 span 3: the least grinding that reaches amplificatio
                 f"{spec_daf:.2f}")
 plt.show()
 
-# %% [markdown]
-# The bridge-aware grind reaches the best specification's amplification with a fraction of
-# its material, concentrated where the response is made (the figure's cut panel), and the
-# AASHTO target with little more: the notes' observation that the bridge-critical
-# wavelengths are what matter, turned into a cut a contractor can make.
+# %%
+from IPython.display import Markdown, display  # noqa: E402
+
+aware, aashto = bridge_grinds[spec_daf], bridge_grinds[1.33]
+spec_length = ground[best_spec[0], "optimal"].ground_length
+for target, res in bridge_grinds.items():
+    assert res.worst_daf <= target + 1e-3, (target, res.worst_daf)   # the target is reached
+if REAL:
+    # the text below: a fraction (under half) of the specification grind's material, over a
+    # shorter length; the AASHTO target with less still
+    assert aware.volume < 0.5 * spec_volume and aware.ground_length < spec_length
+    assert aashto.volume < aware.volume
+display(Markdown(
+    f"The bridge-aware grind reaches the best specification's amplification ({spec_daf:.3f}) "
+    f"with {aware.volume / spec_volume:.0%} of its material ({aware.volume / inch**2:.1f} "
+    f"against {spec_volume / inch**2:.1f} in$^2$), concentrated where the response is made "
+    f"(the figure's cut panel: {aware.ground_length / ft:.1f} ft of road touched against "
+    f"{spec_length / ft:.1f} ft), and the AASHTO target 1.33 with less still "
+    f"({aashto.volume / inch**2:.1f} in$^2$, {aashto.volume / spec_volume:.0%}): the notes' "
+    "observation that the bridge-critical wavelengths are what matter, turned into a cut a "
+    "contractor can make."))
 
 # %% [markdown]
 # ## Agreement with the notes
 #
-# * **Agrees.** With least-material, machine-cut grinding the amplifications follow the
-#   notes' order and come within about 0.05-0.15 of their values (the table above and the
-#   summary below): longer edges beat a tighter tolerance on a short edge, because they see
-#   the 20 ft wavelengths that excite the bridge. The notes' conclusion stands: a
-#   1/8 in / 10 ft spec leaves most of the amplification; stricter or longer
-#   straightedges remove more of it.
-# * **Differs.** The notes do not say how their profiles were "smoothed" (nor the length
-#   of the "longer" straightedge, taken here as 16 ft); grinding by least material vs by a
-#   heuristic changes the result by as much as the criterion does (the heuristic's wider
-#   cuts remove more material and more of the long waves), and grinding to what a machine
-#   can cut instead of sample by sample changes it again, so a close match to the notes'
-#   numbers should not be over-read. Our original-profile amplification (about 2.0) is
-#   below the notes' 2.13 for the same profile: the notes integrate with forward Euler and
-#   omit the convective term $v\varphi'q$, and their start condition on the span is not
-#   stated (ours: at rest at the span entry; the start in equilibrium on the first slope is
-#   printed too). Where the contact force of the linear model goes negative (wheel
-#   lift-off) it is flagged in the table, not hidden. Without the shared data the notebook
-#   runs on a generated stand-in and none of these comparisons applies.
+# The summary below is written from this run's numbers (the tables above); the asserts in
+# the same cell stop the notebook if a statement no longer holds.
+
+# %%
+NOTES_ORIGINAL = 2.13   # notes, "Contact force without bridge response": I-76 span 3, SS model
+labels = [c[0] for c in CRITERIA]
+notes_daf = np.array([c[3] for c in CRITERIA])   # notes, "Straightedge Criteria"
+opt = np.array([responses[c, "optimal"].daf("beam") for c in labels])
+itr = np.array([responses[c, "iterative"].daf("beam") for c in labels])
+vol_opt = np.array([ground[c, "optimal"].volume for c in labels])
+vol_itr = np.array([ground[c, "iterative"].volume for c in labels])
+below = notes_daf - opt                  # how far below the notes' values
+method_gap = opt - itr                   # the heuristic's lower amplification
+steps = -np.diff(opt[1:])                # one of the three stricter criteria to the next
+machine_gap = abs(cut_stats["unconstrained"]["daf"] - cut_stats["machine-cut"]["daf"])
+daf0 = original.daf("beam")
+left = (opt[0] - 1) / (daf0 - 1)         # the 1/8 in / 10 ft grind's share of the original's
+
+if REAL:
+    # notes, "Straightedge Criteria": 1.92 > 1.6 > 1.4 > 1.27 -- ours in the same order,
+    # each below the notes' by about 0.05-0.15 (to the two digits written)
+    assert np.all(np.diff(opt) < 0), opt
+    assert np.all((below.round(2) >= 0.05) & (below.round(2) <= 0.15)), below
+    # longer edges (16, 20 ft) beat the tighter tolerance on the 10 ft edge
+    assert max(opt[2:]) < opt[1]
+    # notes: "The smoothed profile performs better, but still results in an amplification of
+    # 1.92" -- the 1/8 in / 10 ft grind leaves most of the original's dynamic part
+    assert left > 0.5, left
+    # the heuristic removes more material and lowers the amplification more, by more than a
+    # step between the three stricter criteria; the machine constraint changes it too --
+    # each by at least the smallest gap to the notes' values (so that gap is not over-read)
+    assert np.all(vol_itr > vol_opt) and np.all(method_gap > 0)
+    assert method_gap.min() > steps.max() and machine_gap >= below.min()
+    # the original: about 2.0, below the notes' 2.13
+    assert round(daf0, 1) == 2.0 and daf0 < NOTES_ORIGINAL
+
+fmt = ", ".join
+display(Markdown(f"""
+{"I-76 span 3" if REAL else "**Generated stand-in profile -- not comparable with the notes; "
+ "the statements below are checked only on I-76 span 3.**"} ({"quick" if QUICK else "full"}
+run).
+
+* **Agrees.** With least-material, machine-cut grinding the amplifications follow the
+  notes' order -- {fmt(f"{a:.3f}" for a in opt)} against the notes'
+  {fmt(f"{a:g}" for a in notes_daf)} -- and each is below the notes' value by
+  {below.min():.2f} to {below.max():.2f}: longer edges ({opt[2]:.3f}, {opt[3]:.3f}) beat a
+  tighter tolerance on a short edge ({opt[1]:.3f}), because they see the 20 ft wavelengths
+  that excite the bridge. The notes' conclusion stands: a 1/8 in / 10 ft spec leaves most of
+  the amplification ({left:.0%} of the original's dynamic part, {daf0:.3f} to
+  {opt[0]:.3f}); stricter or longer straightedges remove more of it.
+* **Differs.** The notes do not say how their profiles were "smoothed" (nor the length
+  of the "longer" straightedge, taken here as 16 ft). Grinding by a heuristic instead of by
+  least material lowers the amplification by a further {method_gap.min():.2f} to
+  {method_gap.max():.2f}, with {(vol_itr / vol_opt).min():.1f} to
+  {(vol_itr / vol_opt).max():.1f} times the material (the heuristic's wider cuts remove more
+  of the long waves) -- more than the step from one of the three stricter criteria to the
+  next ({steps.min():.2f} to {steps.max():.2f}) -- and grinding sample by sample instead of
+  to what a machine can cut changes it again (1/8 in / 10 ft:
+  {cut_stats["unconstrained"]["daf"]:.3f} against {cut_stats["machine-cut"]["daf"]:.3f}),
+  so a close match to the notes' numbers should not be over-read. Our original-profile
+  amplification ({daf0:.3f}) is below the notes' {NOTES_ORIGINAL} for the same profile: the
+  notes integrate with forward Euler and omit the convective term $v\\varphi'q$, and their
+  start condition on the span is not stated (ours: at rest at the span entry; the start in
+  equilibrium on the first slope, {original_slope.daf("beam"):.3f}, is printed too). Where
+  the contact force of the linear model goes negative (wheel lift-off) it is flagged in
+  the table, not hidden. Without the shared data the notebook runs on a generated stand-in
+  and none of these comparisons applies.
+"""))
 
 # %%
 print(results[["criterion", "method", "amplification", "notes", "removed (in^2)",
