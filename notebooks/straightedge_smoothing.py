@@ -366,9 +366,11 @@ for (label, method), g in ground.items():
           f"{' (lift-off)' if r.lift_off else ''}")
 # the text above: the machine-cut grinds' steepest slope is below the road's, and the 250 mm
 # average changes nothing that matters (at most 0.01 in amplification)
-assert max(cut_slopes) < steepest
+# (the machine's rule is "never steeper than the road": on a generated stand-in, whose
+# steepest interval the grinds may keep, the two are equal)
+assert max(cut_slopes) <= steepest
 if REAL:
-    assert max(env_change) < 0.01, env_change
+    assert max(cut_slopes) < steepest and max(env_change) < 0.01, (cut_slopes, env_change)
 
 # %% [markdown]
 # ### Sensitivity: the start condition, and the sliding straightedge
