@@ -214,7 +214,9 @@ def test_bad_units_name_the_argument(crossing):
         crossing.plot(x_unit="furlong")
     with pytest.raises(ValueError, match="deflection_unit: '1lbf' is not a length"):
         crossing.plot(deflection_unit="lbf")
-    with pytest.raises(ValueError, match="acceleration_unit: unknown acceleration unit"):
+    # vbictl.units' own acceleration units, as every other quantity's
+    with pytest.raises(ValueError, match=r"acceleration_unit: '1in/s' is not an acceleration; "
+                                         r"acceleration units: m/s2, in/s2, ft/s2, g"):
         crossing.plot(acceleration_unit="in/s")
     with pytest.raises(TypeError, match="force_unit must be a unit name"):
         crossing.plot(force_unit=[1.0])

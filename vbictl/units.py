@@ -99,7 +99,9 @@ _UNIT_NAMES = {
     "kipin2": kip * inch**2, "kipft2": kip * ft**2,
     # damping coefficient, written N*s/m or lbf*s/in (the notes' 2652.23 lbf s/in)
     "Ns/m": 1.0, "kNs/m": 1e3, "lbfs/in": lbf * s / inch, "lbs/in": lbf * s / inch,
-    "kips/in": kip * s / inch, "": 1.0,
+    "kips/in": kip * s / inch,
+    # acceleration, written m/s^2 or in/s2; g is standard gravity
+    "m/s2": 1.0, "in/s2": inch, "ft/s2": ft, "g": g, "": 1.0,
 }
 
 #: The units of each kind of quantity (keys of the unit table, without ``*`` and ``^``):
@@ -115,13 +117,14 @@ DIMENSIONS = {
     "flexural rigidity": ("Nm2", "kNm2", "lbfin2", "lbin2", "kipin2", "kipft2"),
     "frequency": ("Hz",),
     "time": ("s", "ms"),
+    "acceleration": ("m/s2", "in/s2", "ft/s2", "g"),
 }
 
 #: The unit an error message suggests for each kind of quantity (US customary first).
 _SUGGESTED = {"length": "ft", "speed": "mph", "mass": "slinch", "mass per length": "kg/m",
               "force": "lbf", "stiffness": "lbf/in", "damping": "lbf*s/in",
               "flexural rigidity": "lbf*in^2",
-              "frequency": "Hz", "time": "s"}
+              "frequency": "Hz", "time": "s", "acceleration": "in/s^2"}
 
 
 def parse_quantity(text: str, *, name: str = "value", default_unit: str = "",
@@ -177,8 +180,9 @@ def parse_quantity(text: str, *, name: str = "value", default_unit: str = "",
         known = ", ".join(sorted(u for u in (DIMENSIONS.get(dimension) or _UNIT_NAMES) if u))
         raise ValueError(f"{name}: unknown unit {unit!r} in {text!r}; known units: {known}")
     if dimension is not None and unit not in DIMENSIONS[dimension]:
-        raise ValueError(f"{name}: {text.strip()!r} is not a {dimension}; {dimension} units: "
-                         f"{', '.join(DIMENSIONS[dimension])}")
+        article = "an" if dimension[0] in "aeiou" else "a"
+        raise ValueError(f"{name}: {text.strip()!r} is not {article} {dimension}; {dimension} "
+                         f"units: {', '.join(DIMENSIONS[dimension])}")
     si = value * _UNIT_NAMES[unit]
     if not np.isfinite(si):  # '1e999ft' is inf: refused here, in the user's words
         raise ValueError(f"{name}: {str(text).strip()!r} is beyond the float range")

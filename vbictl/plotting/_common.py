@@ -11,7 +11,6 @@ that unit.
 from __future__ import annotations
 
 import numbers
-import re
 import weakref
 
 import numpy as np
@@ -44,30 +43,15 @@ def unit_factor(name: str, what: str, dimension: str | None = None) -> float:
     if not isinstance(name, str):
         raise TypeError(f"{what} must be a unit name such as 'ft', got "
                         f"{type(name).__name__} {name!r}")
-    if dimension == "acceleration":
-        return _acceleration(name, what)
     return parse_quantity("1" + name, name=what, dimension=dimension)
-
-
-_ACCELERATION = re.compile(r"\s*([A-Za-z]+)\s*/\s*s\s*(?:\^\s*2|\*\*\s*2|2|²)\s*")
-
-
-def _acceleration(name: str, what: str) -> float:
-    """``"m/s^2"``, ``"in/s²"``, ``"ft/s2"``... or ``"g"`` (standard gravity) in m/s²."""
-    if name.strip() == "g":
-        return units.g
-    match = _ACCELERATION.fullmatch(name)
-    if match is None or match.group(1) not in DIMENSIONS["length"]:
-        raise ValueError(f"{what}: unknown acceleration unit {name!r}; give a length per "
-                         "second squared (e.g. 'm/s^2', 'in/s^2', 'ft/s^2') or 'g'")
-    return parse_quantity("1" + match.group(1), name=what, dimension="length")
 
 
 def _display(name: str, dimension: str | None) -> str:
     """The unit as an axis label shows it (``"in/s^2"`` -> ``"in/s²"``)."""
-    if dimension == "acceleration" and name.strip() != "g":
-        return _ACCELERATION.fullmatch(name).group(1) + "/s²"
-    return name.strip()
+    name = name.strip()
+    if dimension == "acceleration" and name != "g":
+        return name.replace("*", "").replace("^", "").rstrip("2") + "²"
+    return name
 
 
 #: Length units of the US customary system: their speeds are shown in mph.
@@ -89,9 +73,7 @@ def speed_unit_for(length) -> str:
 
 def _names_of(factor: float, dimension: str) -> list[str]:
     """Unit names of ``dimension`` worth ``factor`` (to suggest one in a message)."""
-    names = DIMENSIONS.get(dimension, ()) if dimension != "acceleration" else (
-        "m/s^2", "in/s^2", "ft/s^2", "g")
-    return [n for n in names
+    return [n for n in DIMENSIONS.get(dimension, ())
             if np.isclose(unit_factor(n, "unit", dimension), factor, rtol=1e-9, atol=0)]
 
 
@@ -191,5 +173,4 @@ class UnitAxis:
 
 
 def _suggest(dimension: str) -> str:
-    return {"length": "ft", "force": "lbf", "time": "s", "acceleration": "in/s^2"}.get(
-        dimension, "ft")
+    return units._SUGGESTED.get(dimension, "ft")  # the unit every message suggests
