@@ -477,9 +477,10 @@ left = (opt[0] - 1) / (daf0 - 1)         # the 1/8 in / 10 ft grind's share of t
 
 if REAL:
     # notes, "Straightedge Criteria": 1.92 > 1.6 > 1.4 > 1.27 -- ours in the same order,
-    # each below the notes' by about 0.05-0.15 (to the two digits written)
+    # each below the notes' (measured 0.046-0.151 below; not pinned closer: least-material
+    # grinding is not unique, and which optimum a solver release returns moves these)
     assert np.all(np.diff(opt) < 0), opt
-    assert np.all((below.round(2) >= 0.05) & (below.round(2) <= 0.15)), below
+    assert np.all((below > 0) & (below < 0.2)), below
     # longer edges (16, 20 ft) beat the tighter tolerance on the 10 ft edge
     assert max(opt[2:]) < opt[1]
     # notes: "The smoothed profile performs better, but still results in an amplification of

@@ -451,7 +451,9 @@ def test_initial_state_option(tmp_path, capsys):
     road = vb.Profile(road.elevation + 0.02 * road.distance / road.end, road.dx)  # a grade
     csv = tmp_path / "span.csv"
     vb.write_profile_csv(csv, road)
-    bridge, truck = examples.notes_bridge_140ft(), examples.notes_test_truck()
+    # the bridge the options build (notes_bridge_140ft is its EI and mass, to 1e-8)
+    bridge = vb.SimplySupportedBeam.from_frequency(140 * ft, 3.0, mass=2000 * slinch)
+    truck = examples.notes_test_truck()
     dafs = {}
     for initial in ("slope", "rest"):
         out = tmp_path / initial
@@ -463,11 +465,11 @@ def test_initial_state_option(tmp_path, capsys):
         summary = json.loads((out / "summary.json").read_text())
         assert summary["settings"]["start"] == initial
         dafs[initial] = summary["crossings"][0]["daf"]
-        read = vb.read_profile_csv(csv)  # the file's digits
-        direct = _quiet_batch(bridge, truck, read, [50 * mph], bridge_start=0.0,
-                              until=read.end, start=initial)
-        # measured 1.6e-8 apart (the report crosses the stretch it cuts from the file)
-        assert dafs[initial] == pytest.approx(direct["daf"][0], rel=1e-6)
+        # the report crosses the stretch it cuts from the file, to the last axle's exit
+        stretch = vb.read_profile_csv(csv).slice(0.0, 140 * ft)
+        direct = _quiet_batch(bridge, truck, stretch, [50 * mph], bridge_start=0.0,
+                              start=initial)
+        assert dafs[initial] == pytest.approx(direct["daf"][0], rel=1e-9)
     assert abs(dafs["rest"] - dafs["slope"]) > 1e-3  # measured 1.958 and 2.107
     with pytest.raises(SystemExit) as exc:  # argparse's choices: its usage line and exit 2
         main(["assess", str(csv), "--initial", "parked"])

@@ -79,7 +79,8 @@ def test_the_slope_start_reads_the_interval_ahead_on_a_shifted_road(case):
         batch = vb.batch_crossings(bridge, truck, [shifted, road.shift(-(m + 1) * inch)],
                                    [SPEED, SPEED], bridge_start=20.0)
         one = vb.crossing_response(bridge, truck, shifted, SPEED, bridge_start=20.0)
-        assert batch["max_contact_force"][0] == pytest.approx(one.max_contact_force, rel=1e-6)
+        # the batch starts each member as its single crossing does (measured <= 1.3e-15)
+        assert batch["max_contact_force"][0] == pytest.approx(one.max_contact_force, rel=1e-12)
     assert checked >= 1  # the case is there: some station 0 rounds below its sample
 
 

@@ -13,11 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .units import ft, inch, kmh, lbf, mph
+from .units import ft, in_per_mi, inch, kmh, lbf, m_per_km, mph
 
 __all__ = ["DisplayUnits", "span_text", "spec_label"]
-
-IN_PER_MI = 63.36  # 1 m/km in in/mi
 
 
 @dataclass(frozen=True)
@@ -42,7 +40,7 @@ class DisplayUnits:
     def of(cls, system: str) -> DisplayUnits:
         if system == "US":
             return cls("US", ("ft", ft), ("in", inch), ("mph", mph), ("lbf", lbf),
-                       ("in/mi", 1 / IN_PER_MI), ("ft³/ft", ft ** 2), ("cycles/ft", 1 / ft),
+                       ("in/mi", in_per_mi / m_per_km), ("ft³/ft", ft ** 2), ("cycles/ft", 1 / ft),
                        ("in²·ft", inch ** 2 * ft))
         if system == "SI":
             return cls("SI", ("m", 1.0), ("mm", 1e-3), ("km/h", kmh), ("kN", 1e3),
