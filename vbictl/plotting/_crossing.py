@@ -10,12 +10,6 @@ from ..units import parse_quantity
 from ._common import UnitAxis, axes_array, speed_unit_for
 
 
-def _axes_column(ax, rows: int, name: str = "ax") -> np.ndarray:
-    """``ax`` (one Axes, a sequence, or a ControlPlot's ``axes``) as a flat array of ``rows``
-    Axes."""
-    return axes_array(ax, rows, name)
-
-
 def crossing_plot(response, *, x_unit: str | float = "m", x_label: str | None = None,
                   deflection_unit: str | float = "m", deflection_label: str | None = None,
                   force_unit: str | float = "N", force_label: str | None = None,
@@ -112,7 +106,7 @@ def crossing_plot(response, *, x_unit: str | float = "m", x_label: str | None = 
                                  layout="constrained")
         axes = axes[:, 0]
     else:
-        axes = _axes_column(ax, 3)
+        axes = axes_array(ax, 3)
         fig = axes[0].figure
     drawn = [] if ax is None else list(axes)
     xlabel = units[0].check(drawn)

@@ -14,8 +14,7 @@ import numpy as np
 
 from .. import _validation as check
 from ..units import parse_quantity
-from ._common import UnitAxis, speed_unit_for
-from ._crossing import _axes_column
+from ._common import UnitAxis, axes_array, speed_unit_for
 
 __all__ = ["decoupled_plot", "moving_load_plot", "sequence_plot"]
 
@@ -55,7 +54,7 @@ def _new_or_given(ax, rows, figsize, sharex=True):
         fig, axes = plt.subplots(rows, 1, sharex=sharex, squeeze=False, figsize=figsize,
                                  layout="constrained")
         return fig, axes[:, 0], []
-    axes = _axes_column(ax, rows)
+    axes = axes_array(ax, rows)
     return axes[0].figure, axes, list(axes)
 
 
