@@ -149,6 +149,41 @@ def test_resume_after_interruption_is_identical(tmp_path, monkeypatch):
         sweep({"bridge_frequency": [2.0]}, SMALL, dt=DT, chunk_size=2, checkpoint=tmp_path)
 
 
+def test_a_chunk_runs_with_the_cyclic_collector_paused_and_restores_it(monkeypatch):
+    # The collector's full passes over the process (~180 ms each at 2.4e5 objects) were 9 %
+    # of a 20,000-sample Monte Carlo: a chunk's objects die by reference counting, so it
+    # runs paused, and the collector is left as the caller had it, also after an error.
+    import gc
+
+    real = studies._chunk_metrics
+    seen = []
+
+    def spy(*args, **kwargs):
+        seen.append(gc.isenabled())
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(studies, "_chunk_metrics", spy)
+    was = gc.isenabled()
+    try:
+        gc.enable()
+        sweep({"bridge_frequency": [2.0, 3.0]}, SMALL, dt=DT, chunk_size=1)
+        assert seen == [False, False] and gc.isenabled()
+        gc.disable()  # a caller's own choice stays
+        sweep({"bridge_frequency": [2.0]}, SMALL, dt=DT)
+        assert not gc.isenabled()
+        gc.enable()
+
+        def fails(*args, **kwargs):
+            raise RuntimeError("injected")
+
+        monkeypatch.setattr(studies, "_chunk_metrics", fails)
+        with pytest.raises(RuntimeError, match="injected"):
+            sweep({"bridge_frequency": [2.0]}, SMALL, dt=DT)
+        assert gc.isenabled()
+    finally:
+        (gc.enable if was else gc.disable)()
+
+
 def test_checkpoint_is_keyed_on_the_profile_content(tmp_path):
     # Once: two measured profiles of one name and length had the same repr, so the second
     # sweep got the first one's DAFs back from the checkpoint. The identity is the samples.
