@@ -774,3 +774,23 @@ def test_opensees_modal_masses_are_checked_against_the_mass_matrix(monkeypatch):
         ops.element("elasticBeamColumn", i + 1, i + 1, i + 2, 1.0, 2e10, 1.0, 1)
     with pytest.raises(RuntimeError, match="give the model mass at its free degrees"):
         ModalBridge.from_opensees([1, 2, 3, 4, 5], n_modes=2)
+
+
+def test_crawl_crossing_daf_on_named_response_points():
+    # The FE definition of the DAF (static = a crawl crossing's peak) on a ModalBridge's own
+    # outputs, named response points: it once compared the bridges with mode_shapes of the
+    # names (ValueError). Named "mid" and station 10 m are one point, so one DAF; the crawl's
+    # peak is within 1e-4 of the modal static deflection at 0.5 m/s (found 1.07787/1.07791).
+    ss = vb.SimplySupportedBeam(20.0, 2e9, 4e3, n_modes=2)
+    s = np.linspace(0, 20, 41)
+    mb = vb.ModalBridge(ss.frequencies, s, ss.mode_shapes(s), modal_mass=ss.modal_mass,
+                        response_points={"mid": ss.mode_shapes(10.0)})
+    truck = vb.SprungMass.from_frequency(2e4, 3.0, 0.1)
+    named = [vb.crossing_response(mb, truck, speed=v, bridge_start=5.0) for v in (15.0, 0.5)]
+    at = [vb.crossing_response(mb, truck, speed=v, bridge_start=5.0, output_points=[10.0])
+          for v in (15.0, 0.5)]
+    daf = named[0].daf(static=named[1])
+    assert daf == pytest.approx(at[0].daf(static=at[1]), rel=1e-12)
+    assert daf == pytest.approx(named[0].daf("model"), rel=1e-4)
+    with pytest.raises(ValueError, match="no output point at 10 m"):
+        at[0].daf(static=named[1])

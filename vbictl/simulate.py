@@ -723,8 +723,8 @@ class CrossingResponse(ct.TimeResponseData):
         same_bridge = (type(other.bridge) is type(b) and other.bridge.n_modes == b.n_modes
                        and np.allclose(other.bridge.modal_stiffness, b.modal_stiffness,
                                        rtol=1e-9, atol=0)
-                       and np.allclose(other.bridge.mode_shapes(self.output_points),
-                                       b.mode_shapes(self.output_points), rtol=1e-9, atol=1e-12))
+                       and np.allclose(other.bridge.output_shapes(self.output_points),
+                                       b.output_shapes(self.output_points), rtol=1e-9, atol=1e-12))
         same_load = (other.vehicle.n_axles == v.n_axles
                      and np.allclose(other.vehicle.linear_model().static_load,
                                      v.linear_model().static_load, rtol=1e-9, atol=0)
@@ -733,10 +733,16 @@ class CrossingResponse(ct.TimeResponseData):
             raise ValueError("static: the quasi-static crossing must be of the same bridge "
                              "(modal stiffnesses and shapes) and the same axle loads and "
                              "spacing as this one")
-        hit = np.flatnonzero(np.isclose(other.output_points, at, rtol=0, atol=1e-9))
-        if not hit.size:
+        points = other.output_points
+        named = isinstance(at, str)  # a bridge's response point, else a station
+        if named or points.dtype.kind in "US":
+            hit = np.flatnonzero(points == at) if named == (points.dtype.kind in "US") else []
+        else:
+            hit = np.flatnonzero(np.isclose(points, at, rtol=0, atol=1e-9))
+        if not len(hit):
+            where = repr(str(at)) if named else f"{at:g} m"
             raise ValueError(f"static: the quasi-static crossing has no output point at "
-                             f"{at:g} m (it has {other.output_points.tolist()})")
+                             f"{where} (it has {points.tolist()})")
         return float(np.max(np.abs(other.y[other._slices["deflection"]][hit[0]])))
 
     #: Keywords of control.time_response_plot that the crossing plot does not take (both
