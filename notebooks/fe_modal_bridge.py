@@ -34,8 +34,9 @@
 # the midspan stiffness K_mid of the nearest girder under twin loads 6 ft apart; not the
 # girder spacing, the concrete or the diaphragms. The grillage takes 8.5 ft spacing, 3 ft
 # overhangs, 6 and 4 ksi concrete (57 sqrt(f'c) ksi), 8 x 45 in diaphragms, and then
-# calibrates three factors (all moduli, the barriers' composite share, the transverse and
-# torsional stiffness) to f1 and the single span's three K_mid (residuals <= 0.34 %). The
+# calibrates three factors (all moduli, the barriers' composite share, the transverse
+# members' bending -- slab strips with their diaphragms -- and the torsional stiffness) to
+# f1 and the single span's three K_mid (residuals <= 0.34 %). The
 # two spans use the same deck, not fitted again; their K_mid come out within 2.3 % at the
 # geometrically nearest girders (the source's two-span "nearest girder" list is one girder
 # off for paths 1 and 2 -- see `vb.examples.NOTES_100FT`).
@@ -129,7 +130,7 @@ for j, ax in enumerate(axes):
         ax.plot(b1.stations / ft, b1.on_path(p).mode_shapes(b1.stations)[:, j], label=p)
     ax.set_title(f"mode {j + 1}, {b1.frequencies[j]:.2f} Hz")
     ax.set_xlabel("station (ft)")
-axes[0].set_ylabel("mass-normalised shape")
+axes[0].set_ylabel("shape (peak 1 over the paths)")
 axes[0].legend(fontsize=8)
 plt.tight_layout()
 plt.show()
@@ -138,6 +139,9 @@ plt.show()
 seen = pd.DataFrame({p: np.max(np.abs(b1.on_path(p).mode_shapes(b1.stations)[:, :3]), axis=0)
                      for p in b1.paths}, index=["mode 1", "mode 2", "mode 3"]).T
 print(seen.round(3).to_string())
+# the axis label: ModalBridge scales each mode to peak |phi| 1 over all paths' stations (not
+# to unit modal mass: M_j is in b1.modal_mass)
+assert np.allclose(seen.max(axis=0), 1.0, rtol=0, atol=1e-12), seen.max(axis=0)
 f1, f2, f3 = b1.frequencies[:3]
 # f1 = 3.99 Hz (the source's, fitted); mode 2 0.75 Hz above it (0.743 on quick mode's
 # 20-element mesh), mode 3 at 10 Hz

@@ -98,6 +98,20 @@ def test_frequencies_converge_at_fourth_order():
     assert np.all(errs[:, 0] > 0)  # FE frequencies are upper bounds (Rayleigh-Ritz)
 
 
+def test_the_documented_mesh_accuracy():
+    # The elements_per_span docstring had claimed 16 elements per span give the first
+    # frequencies "to about 1e-7" (audit_br REPORT item 7). On 1, 2 and 3 equal spans the
+    # first mode is the simply supported span's (beta L = pi); measured relative errors
+    # 1.031e-6 with 16 elements and 6.41e-8 with the default 32, the same for each span
+    # count, so the docstring now says "about 1e-6" and "6e-8".
+    exact = vb.SimplySupportedBeam(L, EI, MBAR).frequencies[0]
+    for spans in ([L], [L, L], [L, L, L]):
+        for ne, lo, hi in ((16, 0.9e-6, 1.2e-6), (32, 5.5e-8, 7.5e-8)):
+            f1 = ContinuousBeam(spans, EI, MBAR, elements_per_span=ne).frequencies[0]
+            assert lo < f1 / exact - 1 < hi, (spans, ne, f1 / exact - 1)
+    doc = " ".join(ContinuousBeam.__doc__.split())
+    assert "within about 1e-6 with 16 elements per span and 6e-8 with the default 32" in doc
+
 def test_two_span_static_midspan_deflection():
     # Two equal spans, load P at midspan of span 1: deflection there 23 P L^3 / (1536 EI)
     # (AISC Manual, beam diagrams, case 30). The "beam" influence is exact to the rounding of

@@ -10,6 +10,7 @@ imported.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import pickle
 
 import control as ct
@@ -304,6 +305,12 @@ def test_a_minimal_hand_written_table(tmp_path):
     assert b.modal_mass[1] == pytest.approx(1e4 / np.sin(0.4 * np.pi) ** 2)
 
 
+_TABLE = ("kind,path,point,station_m,static_m_per_N,mode_1\nfrequency_hz,,,,,3.0\n"
+          "modal_mass_kg,,,,,1e4\nshape,,,0.0,,0.0\nshape,,,10.0,,1.0\nshape,,,20.0,,0.0\n")
+_SLOPED = ("kind,station_m,mode_1\nfrequency_hz,,3\nshape,0,0\nshape,10,1\nshape,20,0\n"
+           "slope,0,0.157\nslope,10,0\nslope,20,-0.157\n")
+
+
 @pytest.mark.parametrize("text, match", [
     ("kind,mode_1\n", "missing column 'station_m'"),
     ("kind,station_m\n", "no mode_1"),
@@ -325,6 +332,50 @@ def test_a_minimal_hand_written_table(tmp_path):
      "static,a,mid,1,1e-6,\nstatic,b,mid,0,0,\nstatic,b,mid,1,1e-6,\n",
      r"line 8: static rows of 'mid' on path 'b', which has no shape rows; the paths are "
      r"\['a'\]"),
+    # Before an audit (helper 31, its items 2 and 6) each of these loaded, a
+    # value silently lost, or failed without its line or blaming the wrong rows.
+    # a 9 Hz mode past the header's one mode column: had loaded as 1 mode (f = [3.0])
+    (_TABLE.replace("frequency_hz,,,,,3.0", "frequency_hz,,,,,3.0,9.0"),
+     r"line 2: 1 value\(s\) past the header's 6 columns \(9.0\); the mode columns are "
+     r"\['mode_1'\]"),
+    # an extra 0.37 on a shape row: had been ignored
+    (_TABLE.replace("shape,,,10.0,,1.0", "shape,,,10.0,,1.0,0.37"),
+     r"line 5: 1 value\(s\) past the header's 6 columns \(0.37\)"),
+    # mode_1, mode_3: had loaded as two modes, the second called mode_2 in every message
+    ("kind,station_m,mode_1,mode_3\nfrequency_hz,,3,9\nshape,0,0,0\nshape,1,1,1\n",
+     r"line 1: the mode columns must be mode_1 \.\.\. mode_2 in that order, got "
+     r"\['mode_1', 'mode_3'\]"),
+    # a column nothing reads: had been ignored
+    ("kind,station_m,y_m,mode_1\nfrequency_hz,,,3\nshape,0,1.2,0\nshape,1,1.2,1\n",
+     r"line 1: unknown column\(s\) \['y_m'\]; a modal table has the columns kind, path, "
+     r"point, station_m, static_m_per_N, mode_1 \.\.\. mode_n"),
+    # a static value on a shape row: had been ignored
+    (_TABLE.replace("shape,,,10.0,,1.0", "shape,,,10.0,2e-6,1.0"),
+     r"line 5: a shape row has static_m_per_N '2e-6', which it does not use"),
+    # the station-0 row missing: "stations must start at 0 ..., got np.float64(10.0) m", no line
+    (_TABLE.replace("shape,,,0.0,,0.0\n", ""),
+     r"line 4: the first shape row of path 'path 0' is at station 10.0 m; stations must "
+     r"start at 0"),
+    # an interior shape row missing: "slope rows of path 'path 0' have other stations than
+    # path 'path 0'" -- the path compared with itself, and the slope rows blamed
+    (_SLOPED.replace("shape,10,1\n", ""),
+     r"line 5: slope rows of path 'path 0' have other stations than its shape rows: its "
+     r"shape rows have none at station 10.0 m \(the slope row at line 6\)"),
+    (_SLOPED.replace("slope,10,0\n", ""),
+     r"line 6: slope rows of path 'path 0' have other stations than its shape rows: no "
+     r"slope row at station 10.0 m \(its shape row at line 4\)"),
+    # a static row of an unknown point: had been reported as a station mismatch
+    (_TABLE + "static,,girder 9,0.0,0.0,\n",
+     r"line 7: static rows of point 'girder 9', which has no response row; the response "
+     r"points are none"),
+    (_TABLE + "response,,mid,10.0,,1.0\nstatic,,girder 9,0.0,0.0,\n",
+     r"line 8: static rows of point 'girder 9', which has no response row; the response "
+     r"points are \['mid'\]"),
+    # another path's stations: which ones, with their lines (had said only "other stations")
+    ("kind,path,station_m,mode_1\nfrequency_hz,,,2\nshape,a,0,0\nshape,a,1,1\nshape,b,0,0\n"
+     "shape,b,2,1\n", r"line 5: shape rows of path 'b' have other stations than path 'a''s "
+     r"shape rows: path 'a''s shape rows have none at station 2.0 m \(the shape row at line "
+     r"6\); no shape row at station 1.0 m \(path 'a''s shape row at line 4\)"),
 ])
 def test_table_errors_name_the_file_and_line(tmp_path, text, match):
     f = tmp_path / "bad.csv"
@@ -332,6 +383,14 @@ def test_table_errors_name_the_file_and_line(tmp_path, text, match):
     with pytest.raises(ValueError, match=match) as err:
         ModalBridge.from_table(f)
     assert "bad.csv" in str(err.value)
+
+
+def test_table_empty_cells_past_the_header_are_fine(tmp_path):
+    # a spreadsheet's trailing commas (header included) drop no value: accepted (they had
+    # made the header's empty names a "column '' appears twice" error)
+    f = tmp_path / "commas.csv"
+    f.write_text(_TABLE.replace("\n", ",,\n"))
+    assert ModalBridge.from_table(f).stations.tolist() == [0.0, 10.0, 20.0]
 
 
 @pytest.mark.parametrize("kw, exc, match", [
@@ -476,6 +535,71 @@ def _coarse_grillage(ops):
 
     deck = examples._deck_100ft(1, elements_per_span=8)
     return deck, _grillage.build(deck)
+
+
+def _elements_built(monkeypatch, ops, deck):
+    """``_grillage.build(deck)``, and the arguments of every ``ops.element`` it made."""
+    from vbictl import _grillage
+
+    calls, real = [], ops.element
+    monkeypatch.setattr(ops, "element", lambda *a: (calls.append(a), real(*a))[1])
+    grid = _grillage.build(deck)
+    monkeypatch.setattr(ops, "element", real)
+    return grid, calls
+
+
+def test_transverse_factor_scales_the_diaphragms_as_documented(monkeypatch):
+    # The audit (audit_br REPORT item 3) found tau also scaling the diaphragms' bending,
+    # which GirderDeck's docstring then denied. The examples' decks were calibrated with it
+    # (f1 and K_mid tested above), so the docstring now says it: on the 100 ft deck at the
+    # calibrated tau = 2.381142 the midspan diaphragm member (girder 1's line to the next)
+    # gets Iy = tau (I_slab + I_d) = 5.263e-2 m^4, not tau I_slab + I_d = 2.412e-2.
+    ops = _opensees()
+    from vbictl import _grillage, examples
+
+    base = examples._notes_deck(100, 1, 20, calibrated=False)
+    I_d, J_d, _ = base.diaphragm()
+    assert "*and the diaphragms' bending*" in _grillage.GirderDeck.__doc__
+    for tau in (1.0, 2.381142):
+        deck = base.factored(transverse_factor=tau)
+        grid, calls = _elements_built(monkeypatch, ops, deck)
+        k = grid.station(deck.span_lengths[0] / 2)
+        i = grid.line(deck.girder_lines[0])
+        n1, n2 = int(grid.node[i, k]), int(grid.node[i + 1, k])
+        A, E, G, J, Iy, Iz = next(c for c in calls if c[2:4] == (n1, n2))[4:10]
+        strip = np.diff(grid.x)[0]
+        n = deck.E_deck / deck.E_girder
+        I_slab = n * strip * deck.slab_thickness**3 / 12
+        J_slab = 2 * I_slab  # b t^3 / 6
+        assert Iy == Iz == pytest.approx(tau * (I_slab + I_d), rel=1e-12)
+        assert J == pytest.approx(tau * (J_slab + J_d), rel=1e-12)
+    assert Iy == pytest.approx(5.263010e-2, rel=1e-6)
+
+
+def test_a_deck_without_diaphragms_builds(monkeypatch):
+    # GirderDeck's defaults, diaphragm_width = diaphragm_depth = 0 (no diaphragms), had
+    # raised ZeroDivisionError in diaphragm() (its torsion constant divides by d), so
+    # build() failed (audit_br REPORT item 5). Now no diaphragm adds nothing: every
+    # transverse member is its slab strip, massless, the same model as a zero section.
+    ops = _opensees()
+    from vbictl import _grillage
+
+    deck = _grillage.GirderDeck(
+        span_lengths=(30.0,), girder_lines=(0.0, 2.5), edges=(-1.0, 3.5), girder_area=0.5,
+        girder_inertia=0.2, girder_centroid=0.6, girder_depth=1.2, girder_torsion=0.01,
+        slab_thickness=0.2, barrier_width=0.5, barrier_height=1.0, E_girder=3e10,
+        E_deck=3e10, elements_per_span=10)
+    assert deck.diaphragm() == (0.0, 0.0, 0.0)
+    grid, calls = _elements_built(monkeypatch, ops, deck)
+    f1 = _grillage.first_frequency(grid)
+    transverse = [c for c in calls if c[10] == 2]  # geomTransf 2: the transverse members
+    assert len(transverse) == grid.x.size * (grid.y.size - 1)
+    assert all(c[-1] == 0.0 for c in transverse)  # "-mass" 0: no diaphragm mass anywhere
+    same = _grillage.first_frequency(_grillage.build(
+        dataclasses.replace(deck, diaphragm_section=(0.0, 0.0, 0.0))))
+    assert f1 == pytest.approx(same, rel=1e-12)
+    with pytest.raises(ValueError, match="diaphragm_width and diaphragm_depth must be >= 0"):
+        dataclasses.replace(deck, diaphragm_width=-0.2, diaphragm_depth=1.0).diaphragm()
 
 
 def _moving_force_by_newmark(ops, grid, line, force, speed, dt, at):
@@ -735,6 +859,38 @@ def test_the_guide_page_runs(tmp_path, monkeypatch):
                 # bending and torsion; hand estimate pi / (2 L^2) sqrt(EI / m) with the
                 # slab's mass shared by the 6 lines, 6.9 Hz
                 assert ns["deck"].frequencies[:2] == pytest.approx([6.91, 9.81], abs=0.01)
+
+
+def test_opensees_refuses_a_mode_without_vertical_motion():
+    # The from_opensees docstring beam (20 m, A 1 m^2, E 3e10 Pa, I 0.5 m^4, 5000 kg/m)
+    # with its axial motion free: mode 3 is the axial one, (1/4L) sqrt(E/rho) = 30.62 Hz
+    # (30.587 on 10 elements). It had been kept as a vertical mode (audit_br REPORT item 4:
+    # frequencies [6.802, 27.204, 30.587], its round-off shape 6.1e-18 rescaled by
+    # mode_scale 1.6e17, M_3 / (m L / 2) = 5.4e29) in place of the third bending mode,
+    # 9 pi / (2 L^2) sqrt(EI/m) = 61.216 Hz.
+    ops = _opensees()
+
+    def beam(axial_fixed):
+        ops.wipe()
+        ops.model("basic", "-ndm", 2, "-ndf", 3)
+        for i in range(11):
+            ops.node(i, 2.0 * i, 0.0)
+            ops.fix(i, int(axial_fixed or i == 0), int(i in (0, 10)), 0)
+        ops.geomTransf("Linear", 1)
+        for i in range(10):
+            ops.element("elasticBeamColumn", i, i, i + 1, 1.0, 3e10, 0.5, 1, "-mass", 5e3)
+        return list(range(11)), {"midspan": 5}
+
+    with pytest.raises(ValueError, match=r"mode 3 \(30\.58\d* Hz\) has no vertical motion on "
+                       r"the paths or at the response points: .* Restrain the degrees of "
+                       r"freedom it moves"):
+        ModalBridge.from_opensees(*beam(axial_fixed=False), n_modes=3)
+    # restrained, as the message says: the third bending mode, to the lumped-mass 10-element
+    # mesh's error (measured -6.9e-6, -1.2e-4, -6.7e-4 for modes 1-3)
+    b = ModalBridge.from_opensees(*beam(axial_fixed=True), n_modes=3)
+    exact = np.arange(1, 4) ** 2 * np.pi / (2 * 20.0**2) * np.sqrt(3e10 * 0.5 / 5e3)
+    assert np.allclose(b.frequencies, exact, rtol=1e-3)
+    assert np.all(np.abs(b.mode_scale) < 300)  # 223.6 = 1 / sqrt(2 / (m L)) for mode 1
 
 
 def test_opensees_modal_masses_are_checked_against_the_mass_matrix(monkeypatch):

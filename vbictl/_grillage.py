@@ -46,12 +46,16 @@ class GirderDeck:
     on its top (no haunch). Barriers (``barrier_width`` x ``barrier_height``) stand on
     both edges. ``density`` is the concrete's (slab, barriers, concrete diaphragms);
     ``girder_density`` and ``girder_poisson`` the girders' where they differ (steel).
-    A diaphragm is a concrete rectangle ``diaphragm_width`` x ``diaphragm_depth`` or,
-    given ``diaphragm_section`` = ``(area, second moment, torsion constant)``, a section
-    of the girders' material; ``diaphragm_bays`` is how many bays the diaphragms divide
-    each span into (2: at the supports and midspan; 1: at the supports only).
-    ``transverse_factor`` multiplies the slab's transverse bending and every torsional
-    constant (the grillage's load-sharing stiffness); ``barrier_factor`` the barriers'
+    A diaphragm is a concrete rectangle ``diaphragm_width`` x ``diaphragm_depth`` (the
+    default 0 x 0: no diaphragms) or, given ``diaphragm_section`` = ``(area, second
+    moment, torsion constant)``, a section of the girders' material; ``diaphragm_bays`` is
+    how many bays the diaphragms divide each span into (2: at the supports and midspan; 1:
+    at the supports only). ``transverse_factor`` multiplies the stiffness of every
+    transverse member -- the slab strips' bending, *and the diaphragms' bending*, which
+    the members at the diaphragm stations carry together with their strip, ``tau (I_slab +
+    I_d)`` -- and every torsional constant, longitudinal and transverse (the grillage's
+    load-sharing stiffness; the examples' decks were calibrated so, their diaphragms
+    bending ``tau`` times their sections' stiffness); ``barrier_factor`` the barriers'
     composite contribution to the edge girders (0: none); ``mass_factor`` every mass (a
     deck whose thickness, haunches or surfacing are not known).
     """
@@ -159,6 +163,11 @@ class GirderDeck:
         # its torsion constant, b d^3 (1/3 - 0.21 b/d (1 - b^4/(12 d^4))))
         n = self.E_deck / self.E_girder
         b, d = self.diaphragm_width, self.diaphragm_depth
+        if b < 0 or d < 0:
+            raise ValueError(f"diaphragm_width and diaphragm_depth must be >= 0 (0: no "
+                             f"diaphragms), got {b!r} and {d!r} m")
+        if b == 0 or d == 0:  # the defaults: no diaphragms, the slab strips alone
+            return 0.0, 0.0, 0.0
         return (n * b * d**3 / 12,
                 n * b**3 * d * (1 / 3 - 0.21 * b / d * (1 - b**4 / (12 * d**4))),
                 self.density * b * d)
@@ -262,6 +271,8 @@ def build(deck: GirderDeck) -> Grillage:
         for i in range(y.size - 1):
             Ibk, Jk, mk = Ib, J, mass
             if k in diaphragm_at and g_lo <= i < g_hi:
+                # tau scales the diaphragm with its strip (GirderDeck's docstring): the
+                # examples' decks were calibrated with it so, and their factors hold only so
                 Ibk, Jk, mk = Ib + I_d, J + J_d, m_d
             ele += 1
             ops.element("elasticBeamColumn", ele, int(node[i, k]), int(node[i + 1, k]),
@@ -326,10 +337,11 @@ def calibrate(deck: GirderDeck, frequency: float, stiffness: list,
 
     ``stiffness``: ``(wheel lines, girder index, K_mid (N/m))`` triples. The factors
     (:data:`FACTORS`) -- all moduli (``stiffness_factor``), the barriers' composite share,
-    the transverse and torsional stiffness and all masses -- named in ``fit`` minimise the
-    squared logarithmic misfits (``scipy.optimize.least_squares``, bounded); the others
-    are held at ``held``'s values, or 1. Returns all the factors and the residuals
-    (relative misfits, frequency first).
+    the transverse members' (slab strips' and diaphragms') bending and every torsional
+    constant (``transverse_factor``, as in :class:`GirderDeck`) and all masses -- named
+    in ``fit`` minimise the squared logarithmic misfits (``scipy.optimize.least_squares``,
+    bounded); the others are held at ``held``'s values, or 1. Returns all the factors and
+    the residuals (relative misfits, frequency first).
     """
     import scipy.optimize
 

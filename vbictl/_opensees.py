@@ -199,6 +199,34 @@ def _mass_matrix_masses(ops, n_modes) -> np.ndarray:
     return out
 
 
+#: A mode whose vertical motion on the paths and response points is below this fraction
+#: of its eigenvector's largest translation is one no wheel load excites (round-off is
+#: ~1e-16; a mode the paths see weakly, a torsional one near the axis, is far above it).
+UNSEEN = 1e-6
+
+
+def _refuse_unseen_modes(ops, nodes, ndm, lam, shapes, r_shapes) -> None:
+    """ValueError for a mode with no vertical motion where the bridge looks (an axial,
+    in-plane or lateral mode): kept, its round-off vertical shape would be rescaled to
+    peak 1 (by ~1e17) and take one of ``n_modes`` from the bending modes, silently."""
+    seen = np.max(np.abs(shapes), axis=(0, 1))
+    for values in r_shapes.values():
+        seen = np.maximum(seen, np.abs(values))
+    for j in range(lam.size):
+        peak = max(float(np.max(np.abs(np.asarray(ops.nodeEigenvector(t, j + 1),
+                                                  float)[:ndm]))) for t in nodes)
+        if seen[j] < UNSEEN * peak:
+            f = np.sqrt(lam[j]) / (2 * np.pi)
+            raise ValueError(
+                f"mode {j + 1} ({f:.6g} Hz) has no vertical motion "
+                f"on the paths or at the response points: {seen[j]:.2g} against its "
+                f"eigenvector's largest translation {peak:.2g} (below {UNSEEN:g} of it). No "
+                "vertical wheel load excites it -- an axial, in-plane or lateral mode, or one "
+                "the paths do not see -- and it would take one of the n_modes. Restrain the "
+                "degrees of freedom it moves (ops.fix: a beam's axial displacement, a deck's "
+                "in-plane ones), or add a path or response point where it moves vertically")
+
+
 def _static_analysis(ops):
     ops.wipeAnalysis()
     ops.constraints("Transformation")
@@ -279,6 +307,7 @@ def read_modes(path_nodes, response_nodes, n_modes, *, vertical, length_unit, fo
         for key, tags in responses.items():
             r_shapes[key][j] = np.mean([read.deflection(ops.nodeEigenvector(t, j + 1))
                                         for t in tags])
+    _refuse_unseen_modes(ops, nodes, ndm, lam, shapes, r_shapes)
     from_m = _mass_matrix_masses(ops, n_modes)
     masses = _modal_masses(ops, lam, nodes)
     known = np.isfinite(from_m)

@@ -716,8 +716,10 @@ class ContinuousBeam(Bridge):
         antisymmetric *and* its symmetric first mode).
     elements_per_span : int, optional
         FE mesh density, >= 2 (default 32). Frequencies converge at order 4 in
-        the element length; 16 elements per span already give the first
-        frequencies to about 1e-7 (see the tests); use more for many modes per span.
+        the element length: the first frequency is within about 1e-6 with 16
+        elements per span and 6e-8 with the default 32 (measured on 1 to 3 equal
+        spans, see the tests), and mode ``j`` of a span errs about ``j^4`` times
+        more; use more for many modes per span.
     rayleigh : (zeta, f_a, f_b), optional
         Rayleigh damping ``C = a0 M + a1 K`` with damping ratio ``zeta`` at the
         frequencies ``f_a`` and ``f_b`` (Hz): ``a0 = 2 zeta w_a w_b / (w_a + w_b)``,

@@ -359,8 +359,10 @@ def notes_grillage_100ft(n_spans: int = 1, n_modes: int = 30, elements_per_span:
     everywhere; girder and deck moduli 57 sqrt(f'c) ksi for 6 and 4 ksi (ACI 318). Three
     factors are then calibrated to f1 = 3.99 Hz and the single span's three K_mid: all
     moduli x 1.480, the barriers' composite share 0.632, the transverse and torsional
-    stiffness x 2.381 (fitted to 0.35 %). Two spans use the same deck, not fitted again:
-    their K_mid at the girders nearest the paths come out +2.3 %, +2.0 %, +1.8 % high.
+    stiffness x 2.381 (fitted to 0.35 %; the factor scales the diaphragms' bending with the
+    slab strips', so the 8 x 45 in diaphragms bend as 2.381 times that section). Two spans
+    use the same deck, not fitted again: their K_mid at the girders nearest the paths come
+    out +2.3 %, +2.0 %, +1.8 % high.
 
     Parameters
     ----------
@@ -407,7 +409,8 @@ def notes_grillage_40ft(n_spans: int = 1, n_modes: int = 30, elements_per_span: 
     40 ft; the validation cases enter each path at its own skewed start instead
     (``NOTES_40FT["path_starts"]``). Three factors are calibrated to f1 = 9.95 Hz and the
     single span's two K_mid (exactly: three facts): all moduli x 0.954, the barriers'
-    composite share 0.392, the transverse and torsional stiffness x 2.399. Two spans
+    composite share 0.392, the transverse and torsional stiffness x 2.399 (the channel
+    diaphragms' bending included, as :class:`vbictl._grillage.GirderDeck` scales it). Two spans
     (continuous, as the source's two-span K_mid, 23 and 26 % above the single span's,
     imply) use the same deck, not fitted again: f1 9.953 Hz, 0.27 % below the source's
     9.98 Hz, and K_mid +4.8 % and +2.4 % at girders 2 and 3.

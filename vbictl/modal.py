@@ -670,7 +670,11 @@ class ModalBridge(Bridge):
         ``mode_n``, one ``frequency_hz`` row and one ``shape`` row per station (one
         path); ``path``, ``point`` and ``static_m_per_N`` are optional columns, and
         without ``modal_mass_kg`` the shapes are taken as mass-normalised. Shape rows of
-        every path must have the same stations, in increasing order.
+        every path must have the same stations, in increasing order from 0, and a path's
+        slope rows its shape rows' stations. Nothing is dropped: the mode columns are
+        ``mode_1`` ... ``mode_n`` in order, other columns are refused, and a value past
+        the header's columns or in a column its row's kind does not use (``to_table``
+        leaves those empty) is an error naming the file and line.
 
         Parameters
         ----------
@@ -778,8 +782,11 @@ class ModalBridge(Bridge):
         -----
         It replaces the model's analysis objects (``ops.wipeAnalysis`` when done) and
         leaves the domain at rest (``ops.reset``). Restrain the in-plane degrees of
-        freedom of a grillage, or its lowest modes are in-plane ones that no vertical
-        load excites.
+        freedom of a grillage (and a line beam's axial one, if its axial modes fall
+        among the ``n_modes``): a mode with no vertical motion on the paths or at the
+        response points -- below 1e-6 of its eigenvector's largest translation, an
+        in-plane, axial or lateral mode that no vertical load excites -- is a
+        ValueError naming it and its frequency, not a mode kept.
 
         Examples
         --------
@@ -808,6 +815,14 @@ class ModalBridge(Bridge):
 # --------------------------------------------------------------------------- CSV tables
 _PER_MODE = ("frequency_hz", "modal_mass_kg", "damping_ratio")
 _KINDS = _PER_MODE + ("shape", "slope", "response", "static")
+#: The columns besides mode_1 ... mode_n, and those each kind of row reads.
+_COLUMNS = ("kind", "path", "point", "station_m", "static_m_per_N")
+_MODES = "mode_1 ... mode_n"
+_USES = {**dict.fromkeys(_PER_MODE, ("kind", _MODES)),
+         "shape": ("kind", "path", "station_m", _MODES),
+         "slope": ("kind", "path", "station_m", _MODES),
+         "response": ("kind", "point", "station_m", _MODES),
+         "static": ("kind", "path", "point", "station_m", "static_m_per_N")}
 
 
 def _fmt(x) -> str:
@@ -851,6 +866,10 @@ def _read_csv(file: Path) -> dict:
         raise ValueError(f"{file}: no header row (expected columns kind, station_m, mode_1...)")
     head_line, header = rows[0]
     header = [h.strip() for h in header]
+    while header and not header[-1]:  # a spreadsheet's trailing commas
+        header.pop()
+    if "" in header:
+        fail(head_line, f"column {header.index('') + 1} has no name; the header is {header}")
     col = {}
     for i, h in enumerate(header):
         if h in col:  # the dict kept the last: two modes read one column, silently
@@ -859,9 +878,20 @@ def _read_csv(file: Path) -> dict:
     for need in ("kind", "station_m"):
         if need not in col:
             fail(head_line, f"missing column {need!r}; the header is {header}")
-    mode_cols = [col[h] for h in header if h.startswith("mode_")]
-    if not mode_cols:
+    modes_named = [h for h in header if h.startswith("mode_")]
+    if not modes_named:
         fail(head_line, "no mode_1, mode_2... columns")
+    # mode_j is column j of every per-mode row: a gap or another order would shift the
+    # modes against each other (frequency of one, shape of another) without a trace
+    want = [f"mode_{j + 1}" for j in range(len(modes_named))]
+    if modes_named != want:
+        fail(head_line, f"the mode columns must be mode_1 ... mode_{len(want)} in that order, "
+             f"got {modes_named}")
+    unknown = [h for h in header if h not in _COLUMNS and h not in want]
+    if unknown:  # its values would be read by nothing
+        fail(head_line, f"unknown column(s) {unknown}; a modal table has the columns "
+             f"{', '.join(_COLUMNS)}, mode_1 ... mode_n")
+    mode_cols = [col[h] for h in want]
 
     def number(line, text, what):
         try:
@@ -882,9 +912,25 @@ def _read_csv(file: Path) -> dict:
         kind = cell(row, "kind")
         if kind not in _KINDS:
             fail(line, f"kind must be one of {', '.join(_KINDS)}; got {kind!r}")
+        # never drop a value silently: nothing past the header's columns, and nothing in a
+        # column this kind of row does not use
+        extra = [c.strip() for c in row[len(header):] if c.strip()]
+        if extra:
+            fail(line, f"{len(extra)} value(s) past the header's {len(header)} columns "
+                 f"({', '.join(extra)}); the mode columns are {want}")
+        uses = _USES[kind]
+        unused = [(h, row[i].strip()) for h, i in col.items()
+                  if h not in uses and not (h in want and _MODES in uses)
+                  and i < len(row) and row[i].strip()]
+        if unused:
+            h, text = unused[0]
+            fail(line, f"a {kind} row has {h} {text!r}, which it does not use (its columns: "
+                 f"{', '.join(_USES[kind])}); leave that cell empty")
         station = cell(row, "station_m")
         if kind == "static":
             key, pname = cell(row, "point"), cell(row, "path") or "path 0"
+            if not key:
+                fail(line, "a static row needs its point's name (column 'point')")
             value = number(line, cell(row, "static_m_per_N"), "static_m_per_N")
             static.setdefault(key, {}).setdefault(pname, []).append(
                 (number(line, station, "station_m"), value, line))
@@ -894,6 +940,12 @@ def _read_csv(file: Path) -> dict:
         if kind in _PER_MODE:
             if kind in per_mode:
                 fail(line, f"a second {kind} row")
+            if kind != "damping_ratio":  # checked here for the line; damping by the bridge
+                bad = [j for j, v in enumerate(values) if not v > 0]
+                if bad:
+                    what = "frequencies (Hz)" if kind == "frequency_hz" else "modal masses (kg)"
+                    fail(line, f"{kind}: {what} must be > 0; mode_{bad[0] + 1} is "
+                         f"{texts[bad[0]]!r}")
             per_mode[kind] = values
         elif kind in ("shape", "slope"):
             pname = cell(row, "path") or "path 0"
@@ -924,25 +976,56 @@ def _read_csv(file: Path) -> dict:
                  "increasing stations")
         return st, np.array([e[1] for e in entries]), entries
 
+    def same_stations(entries, ref, what, ref_where, rule):
+        """Fail unless ``entries`` (rows ``(station, values, line)``, of ``what``, e.g.
+        "slope rows of path 'a'") have the stations of the shape rows ``ref``
+        (``ref_where``: "its", "path 'a''s"), saying which rows are missing where."""
+        st = np.array([e[0] for e in entries])
+        rs = np.array([e[0] for e in ref])
+        atol = 1e-9 * max(abs(rs[-1]), abs(st[-1]), 1.0)
+        kind = what.split()[0]
+        parts = [f"{ref_where} shape rows have none at station {e[0]!r} m (the {kind} row at "
+                 f"line {e[2]})" for e in entries if np.min(np.abs(rs - e[0])) > atol]
+        parts += [f"no {kind} row at station {e[0]!r} m ({ref_where} shape row at line {e[2]})"
+                  for e in ref if np.min(np.abs(st - e[0])) > atol]
+        if parts:
+            more = f"; and {len(parts) - 3} more" if len(parts) > 3 else ""
+            fail(entries[0][2], f"{what} have other stations than {ref_where} shape rows: "
+                 + "; ".join(parts[:3]) + more + f"; {rule}")
+
     stations = None
     shape_arr, slope_arr = [], []
     for pname in path_order:
-        for table, out, what in ((shapes, shape_arr, "shape"), (slopes, slope_arr, "slope")):
-            if what == "slope" and not slopes:
+        for table, what in ((shapes, "shape"), (slopes, "slope")):
+            if table is slopes and not slopes:
                 continue
             if pname not in table:
                 other = "shape" if what == "slope" else "slope"
                 raise ValueError(f"{file}: path {pname!r} has {other} rows but no {what} rows")
-            st, vals, entries = grid(table, pname, what)
-            if stations is None:
-                stations = st
-            elif st.shape != stations.shape or not np.allclose(st, stations, rtol=0,
-                                                               atol=1e-9 * stations[-1]):
-                fail(entries[0][2], f"{what} rows of path {pname!r} have other stations than "
-                     f"path {path_order[0]!r}; every path must share the stations")
-            out.append(vals)
+        st, vals, entries = grid(shapes, pname, "shape")
+        if stations is None:
+            first = entries
+            stations = st
+            if st[0] != 0.0:  # the bridge's own check, here with the line
+                fail(entries[0][2], f"the first shape row of path {pname!r} is at station "
+                     f"{float(st[0])!r} m; stations must start at 0 (the span's first "
+                     "support)")
+        else:  # every path on the first one's stations
+            same_stations(entries, first, f"shape rows of path {pname!r}",
+                          f"path {path_order[0]!r}'s", "every path must share the stations")
+        shape_arr.append(vals)
+        if slopes:  # a path's slopes at its own shape rows' stations
+            _, s_vals, s_entries = grid(slopes, pname, "slope")
+            same_stations(s_entries, entries, f"slope rows of path {pname!r}", "its",
+                          "a path's slope rows must have its shape rows' stations")
+            slope_arr.append(s_vals)
     static_arr = {}
     for key, by_path in static.items():
+        if key not in resp:  # before its stations: the name is what is wrong
+            entries = next(iter(by_path.values()))
+            fail(entries[0][2], f"static rows of point {key!r}, which has no response row; "
+                 f"the response points are {list(resp) or 'none'} (a static row is the "
+                 "FE static deflection at a response point)")
         unknown = [p for p in by_path if p not in path_order]
         if unknown:  # a path with static rows only: they were dropped
             entries = by_path[unknown[0]]
@@ -953,10 +1036,9 @@ def _read_csv(file: Path) -> dict:
             if pname not in by_path:
                 raise ValueError(f"{file}: static rows of {key!r} miss path {pname!r}")
             st, vals, entries = grid(by_path, pname, "static")
-            if st.shape != stations.shape or not np.allclose(st, stations, rtol=0,
-                                                             atol=1e-9 * stations[-1]):
-                fail(entries[0][2], f"static rows of {key!r} on path {pname!r} must have the "
-                     "shape rows' stations")
+            same_stations(entries, first, f"static rows of {key!r} on path {pname!r}",
+                          f"path {path_order[0]!r}'s",
+                          "static rows must have the shape rows' stations")
             rows_.append(vals)
         static_arr[key] = np.array(rows_)
     return {"frequencies": per_mode["frequency_hz"], "stations": stations,
