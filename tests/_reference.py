@@ -6,6 +6,8 @@
   equations of DESIGN.md 2 integrated by ``scipy.integrate.solve_ivp`` (DOP853,
   rtol 1e-10), restarted at every breakpoint (profile sample, span entry, exit)
   so the piecewise-linear profile is integrated exactly.
+* :func:`head_paths_miss` -- the cut stations of a ground surface that no grinding head
+  path reaches, from the definition.
 """
 
 from __future__ import annotations
@@ -155,3 +157,31 @@ def random_walk_profile(length, dx, rms, seed, start=0.0):
     z = np.cumsum(rng.normal(0, rms, int(round(length / dx)) + 1))
     z -= np.linspace(z[0], z[-1], z.size)
     return vb.Profile(z, dx, start=start)
+
+
+def head_paths_miss(original, ground, machine, tol=1e-9):
+    """The cut stations of ``ground`` that no head path of ``machine`` reaches, checked
+    from the definition (:mod:`vbictl.profiles.grinding`), not the library's rows: a cut
+    station lies on a path when some slope s has g[j] <= g[i] + s x + kappa x^2 / 2 for
+    every sample j within half a wheelbase (x = x_j - x_i): the highest path of curvature
+    kappa through the point, to ``tol`` (m) of height (an audit found a third of the
+    relaxation's cut stations on I-76 span 3 below every such path)."""
+    z, g, dx = original.elevation, np.asarray(getattr(ground, "elevation", ground)), original.dx
+    kappa, half = machine.sag_curvature, int(np.floor(0.5 * machine.wheelbase / dx + 1e-9))
+    missed = []
+    for i in np.flatnonzero(z - g > tol):
+        j = np.arange(max(0, i - half), min(g.size, i + half + 1))
+        x = (j - i) * dx
+        r = g[j] - g[i] - 0.5 * kappa * x**2  # must be <= s x
+        ahead, behind = x > 0, x < 0
+        if (r[ahead] / x[ahead]).max(initial=-np.inf) <= (r[behind] / x[behind]).min(
+                initial=np.inf):
+            continue  # a slope clears every sample
+        # else how far the ground stands above the best path, min over s of max(r - s x):
+        # by LP duality the largest over pairs (ahead p, behind q) of the height where their
+        # lines meet, (-x_q r_p + x_p r_q) / (x_p - x_q); missed beyond ``tol`` (m)
+        xp, xq, rp, rq = x[ahead][:, None], x[behind][None, :], r[ahead][:, None], \
+            r[behind][None, :]
+        if ((-xq * rp + xp * rq) / (xp - xq)).max() > tol:
+            missed.append(i)
+    return missed

@@ -100,7 +100,7 @@ def test_frequencies_converge_at_fourth_order():
 
 def test_the_documented_mesh_accuracy():
     # The elements_per_span docstring had claimed 16 elements per span give the first
-    # frequencies "to about 1e-7" (audit_br REPORT item 7). On 1, 2 and 3 equal spans the
+    # frequencies "to about 1e-7" (an audit, item 7). On 1, 2 and 3 equal spans the
     # first mode is the simply supported span's (beta L = pi); measured relative errors
     # 1.031e-6 with 16 elements and 6.41e-8 with the default 32, the same for each span
     # count, so the docstring now says "about 1e-6" and "6e-8".

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _reference import head_paths_miss
 
 import vbictl as vb
 from vbictl.profiles import Profile
@@ -29,6 +30,7 @@ def _never_rougher(original, ground):
 def _machine_cut(original, ground, machine=vb.DEFAULT_MACHINE):
     assert np.all(ground.elevation <= original.elevation)
     assert machine.excess_sag(original, ground) <= 1e-9  # m; rounding of the LP's rows
+    assert head_paths_miss(original, ground, machine) == []
 
 
 def test_machine_defaults_and_closed_forms():
@@ -244,3 +246,19 @@ def test_resting_measure_updates_every_window_a_cut_reaches():
         _, worst, _, support = _resting(g, r, m)
         dips = np.flatnonzero(worst > 1e-9)
         np.testing.assert_array_equal(at.tocsr().indices.reshape(-1, 2), support[dips])
+
+
+def test_ground_length_is_the_road_lowered():
+    # The surface is linear between samples, so a run of m cut samples inside the profile
+    # lowers m + 1 intervals, and a profile cut end to end its whole length -- not a sample
+    # count times dx (an 80 ft profile ground everywhere had read 80.1 ft).
+    from vbictl.profiles.grinding import _ground_length
+
+    dx = 1 * inch
+    assert _ground_length(np.full(961, 1e-3), dx) == pytest.approx(80 * ft, rel=1e-12)
+    one = np.zeros(961)
+    one[480] = 1e-3
+    assert _ground_length(one, dx) == pytest.approx(2 * dx, rel=1e-12)
+    one[:3] = 1e-3  # a run from the first sample has no interval before it: 3 more
+    assert _ground_length(one, dx) == pytest.approx(5 * dx, rel=1e-12)
+    assert _ground_length(np.zeros(961), dx) == 0.0

@@ -549,7 +549,7 @@ def _elements_built(monkeypatch, ops, deck):
 
 
 def test_transverse_factor_scales_the_diaphragms_as_documented(monkeypatch):
-    # The audit (audit_br REPORT item 3) found tau also scaling the diaphragms' bending,
+    # The audit (an audit, item 3) found tau also scaling the diaphragms' bending,
     # which GirderDeck's docstring then denied. The examples' decks were calibrated with it
     # (f1 and K_mid tested above), so the docstring now says it: on the 100 ft deck at the
     # calibrated tau = 2.381142 the midspan diaphragm member (girder 1's line to the next)
@@ -579,7 +579,7 @@ def test_transverse_factor_scales_the_diaphragms_as_documented(monkeypatch):
 def test_a_deck_without_diaphragms_builds(monkeypatch):
     # GirderDeck's defaults, diaphragm_width = diaphragm_depth = 0 (no diaphragms), had
     # raised ZeroDivisionError in diaphragm() (its torsion constant divides by d), so
-    # build() failed (audit_br REPORT item 5). Now no diaphragm adds nothing: every
+    # build() failed (an audit, item 5). Now no diaphragm adds nothing: every
     # transverse member is its slab strip, massless, the same model as a zero section.
     ops = _opensees()
     from vbictl import _grillage
@@ -864,7 +864,7 @@ def test_the_guide_page_runs(tmp_path, monkeypatch):
 def test_opensees_refuses_a_mode_without_vertical_motion():
     # The from_opensees docstring beam (20 m, A 1 m^2, E 3e10 Pa, I 0.5 m^4, 5000 kg/m)
     # with its axial motion free: mode 3 is the axial one, (1/4L) sqrt(E/rho) = 30.62 Hz
-    # (30.587 on 10 elements). It had been kept as a vertical mode (audit_br REPORT item 4:
+    # (30.587 on 10 elements). It had been kept as a vertical mode (an audit, item 4:
     # frequencies [6.802, 27.204, 30.587], its round-off shape 6.1e-18 rescaled by
     # mode_scale 1.6e17, M_3 / (m L / 2) = 5.4e29) in place of the third bending mode,
     # 9 pi / (2 L^2) sqrt(EI/m) = 61.216 Hz.

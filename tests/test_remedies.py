@@ -7,6 +7,7 @@ import warnings
 
 import numpy as np
 import pytest
+from _reference import head_paths_miss
 
 import vbictl as vb
 from vbictl import examples
@@ -104,6 +105,7 @@ def _check_solution(res, road, target):
     assert not res.cases["lift_off"].any()
     assert np.all(res.profile.elevation <= road.elevation) and np.all(res.depth >= 0)
     assert vb.DEFAULT_MACHINE.excess_sag(road, res.profile) <= 1e-9
+    assert head_paths_miss(road, res.profile, vb.DEFAULT_MACHINE) == []
     steep = np.abs(np.diff(road.elevation)).max()
     assert np.abs(np.diff(res.profile.elevation)).max() <= steep * (1 + 1e-9)
     assert res.iri <= res.iri_original * (1 + 1e-9)

@@ -52,6 +52,7 @@ from .profiles.grinding import (
     GrindingInfeasible,
     GrindingMachine,
     _chain,
+    _ground_length,
     _trapezoid,
     least_material_depth,
     never_rougher_constraints,
@@ -558,8 +559,8 @@ def grind_for_bridge(profile: Profile, bridge: Bridge,
     size = {k: val for k, val in size.items() if k != "extra"}
     return BridgeGrindResult(
         profile=ground, original=profile, depth=depth, volume=float(weights @ depth),
-        max_depth=float(depth.max()), ground_length=float(profile.dx * np.count_nonzero(
-            depth > 1e-12)), target=float(target), feasible=best is None, best_achievable=best,
+        max_depth=float(depth.max()), ground_length=_ground_length(depth, profile.dx),
+        target=float(target), feasible=best is None, best_achievable=best,
         cases=pd.DataFrame(records), machine=machine, static=static, window=window,
         sense=sense, specs=specs,
         iri_original=float(iri(profile).value), iri=float(iri(ground).value),

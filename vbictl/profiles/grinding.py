@@ -6,23 +6,33 @@ depth below the frame. Every surface it leaves is the original road with the
 parts above the head's path removed: after several passes,
 ``ground = min(z, h1, h2, ...)`` with ``z`` the original elevation and ``h`` the
 head paths. A path bends upward (sags) only as far as the head can be plunged
-while the frame rides the road, so the cut surface can have ridges (where a cut
-meets the uncut road, or two passes meet) but no narrow trench or notch.
-
-:class:`GrindingMachine` holds that geometry and turns it into linear constraints
-on the depth of cut ``d = z - ground`` (:meth:`GrindingMachine.constraints`): for
-every station ``i`` and every half-chord ``a = k dx`` up to half the wheelbase,
-the sag of the ground surface below the chord of its neighbours,
-``S_k(g)_i = (g[i-k] + g[i+k]) / 2 - g[i]``, is at most the larger of the
-original road's own sag there and the head's: ``kappa a^2 / 2``, with
+while the frame rides the road -- its curvature is at most
 ``kappa = 8 depth_per_pass / wheelbase^2`` (a head plunged one pass depth and
-lifted again within one wheelbase). Every ``min(z, h1, ...)`` with such paths
-satisfies them -- at an uncut station the ground's sag is at most the road's, at
-a cut one at most the path's -- so they are necessary conditions of a
-machine-cut surface, and they are linear: least-material grinding stays a
-linear program. A pointwise optimum without them cuts comb-like notches a
-sample wide that no head leaves (``method="unconstrained"`` keeps that
-idealisation, named as such).
+lifted again within one wheelbase) -- so the cut surface can have ridges (where a
+cut meets the uncut road, or two passes meet) but no narrow trench or notch.
+
+:class:`GrindingMachine` holds that geometry. A station ``i`` that is cut lies on
+a head path, which stays at or above the ground on either side. Within half a
+wheelbase of it such a path exists exactly when every chord of the ground from
+``a`` samples behind to ``b`` ahead passes at most a head parabola's sag above it:
+``(b g[i-a] + a g[i+b]) / (a + b) - g[i] <= kappa a b dx^2 / 2`` for all
+``1 <= a, b <= wheelbase / (2 dx)`` (the parabola of curvature ``kappa`` through
+the point is the highest path there; :meth:`GrindingMachine.excess_sag` measures
+the worst chord). An uncut station needs no path. That "either uncut or on a path"
+is not a linear condition, so :meth:`GrindingMachine.lp_constraints` solves it by
+rounds of linear programs: first the rows every machine-cut surface meets whatever
+it cuts -- each chord's sag at most the larger of the original road's own and the
+head's (at an uncut station the ground's sag is at most the road's, at a cut one
+at most the path's) -- and then, for each station the optimum cuts that no path
+reaches (the bottom of a dip deeper than the head reaches, shaved a little: on I-76
+span 3 a third of the cut stations of the relaxation's optimum, up to 0.03 in below
+any path), the head's own sag there, which its neighbours' cuts then follow along a
+path. Every round is linear, and the last one's optimum is a surface the machine can
+cut (``excess_sag`` zero): the least material among those that hold the stations the
+rounds held -- the least material over every cuttable surface is a disjunctive
+program (each station either uncut or on a path), which no linear one solves.
+A pointwise optimum without any of this cuts comb-like notches a sample wide that
+no head leaves (``method="unconstrained"`` keeps that idealisation, named as such).
 
 Defaults (:data:`DEFAULT_MACHINE`) follow state highway specifications for
 diamond grinding equipment: Maryland SHA Standard Specifications, Section 509
@@ -78,6 +88,10 @@ class GrindingInfeasible(ValueError):
     """No depth of cut within the limits meets the constraints (the linear program is
     infeasible)."""
 
+
+#: Rows a round of :meth:`GrindingMachine.lp_constraints` adds per cut station for the
+#: relaxation's asymmetric chords: its worst ones.
+RELAXED_ROWS = 12
 
 #: The grinding methods of :func:`grind`.
 GRIND_METHODS = ("optimal", "iterative", "unconstrained")
@@ -157,7 +171,8 @@ class GrindingMachine:
         return max(0, min(int(np.floor(0.5 * self.wheelbase / dx + 1e-9)), (n - 1) // 2))
 
     def _sag_excess(self, z, g, dx, k):
-        """Each interior station's sag of ``g`` at half-chord ``k`` beyond the allowed."""
+        """Each interior station's sag of ``g`` at half-chord ``k`` beyond the relaxation's
+        allowance (the larger of the road's own sag and the head's)."""
         sag_z = 0.5 * (z[:-2 * k] + z[2 * k:]) - z[k:-k]
         sag_g = 0.5 * (g[:-2 * k] + g[2 * k:]) - g[k:-k]
         return sag_g - np.maximum(sag_z, self.sag_allowance(k * dx))
@@ -175,7 +190,9 @@ class GrindingMachine:
         return A, np.maximum(0.0, self.sag_allowance(k * dx) - sag_z)
 
     def constraints(self, profile: Profile, lags: Sequence[int] | None = None):
-        """The machine's linear constraints on the depth of cut: ``A d <= b`` (module docstring).
+        """The symmetric chords' rows of the relaxation every machine-cut surface meets:
+        ``A d <= b``, each chord's sag at most the larger of the road's own and the head's
+        (module docstring; :meth:`lp_constraints` adds the rest).
 
         Parameters
         ----------
@@ -199,47 +216,177 @@ class GrindingMachine:
         return (sparse.vstack([A for A, _ in parts], format="csr"),
                 np.concatenate([b for _, b in parts]))
 
-    def excess_sag(self, original: Profile, ground: Profile) -> float:
-        """Largest sag (m) of ``ground`` beyond what this machine can leave on ``original``.
+    def path_reach(self, dx: float, n: int) -> int:
+        """The most samples a head path through a cut station must stay at or above the
+        ground on either side: half the wheelbase, within the profile."""
+        return max(0, min(int(np.floor(0.5 * self.wheelbase / dx + 1e-9)), n - 1))
+
+    def _off_path(self, g, dx, stations):
+        """Which of ``stations`` no head path within :meth:`path_reach` passes through
+        without dipping under ``g``, and for each the chord ``(a, b)`` that shows it.
+
+        A path through station ``i`` with slope ``s`` is at most the parabola
+        ``g[i] + s x + kappa x^2 / 2``; it clears ``g[i+t]`` ahead when ``s >= r_t / (t dx)``
+        and ``g[i-t]`` behind when ``s <= -r_(-t) / (t dx)``, with ``r`` the samples less
+        the parabola's rise. A slope exists unless the largest bound ahead exceeds the
+        least behind, and then the chord between those two samples sags more than the
+        head's parabola allows: ``O(reach)`` a station, not one per chord."""
+        n = g.size
+        reach = self.path_reach(dx, n)
+        i = np.asarray(stations, dtype=int)
+        if reach < 1 or i.size == 0:
+            return np.zeros(i.size, dtype=bool), np.ones(i.size, int), np.ones(i.size, int)
+        t = np.arange(1, reach + 1)[:, None]
+        rise = 0.5 * self.sag_curvature * (t * dx) ** 2
+        gp = np.concatenate([np.full(reach, np.nan), g, np.full(reach, np.nan)])
+        with np.errstate(invalid="ignore"):
+            ahead = (gp[i + reach + t] - g[i] - rise) / (t * dx)  # NaN past the end
+            behind = -(gp[i + reach - t] - g[i] - rise) / (t * dx)
+        ahead, behind = np.nan_to_num(ahead, nan=-np.inf), np.nan_to_num(behind, nan=np.inf)
+        b, a = np.argmax(ahead, axis=0), np.argmin(behind, axis=0)
+        cols = np.arange(i.size)
+        return ahead[b, cols] > behind[a, cols], a + 1, b + 1
+
+    def _worst_chords(self, g, dx, stations, tolerance=0.0):
+        """For each of ``stations`` and left half-chord ``a`` up to :meth:`path_reach`, the
+        right half-chord ``b`` whose chord sags most beyond the head parabola's
+        ``kappa a b dx^2 / 2``: ``(i, a, b, excess)`` of those beyond ``tolerance`` (m).
+        ``reach^2`` chords a station: for the few :meth:`_off_path` finds."""
+        n, reach = g.size, self.path_reach(dx, g.size)
+        found = []
+        right = np.arange(1, reach + 1)[:, None]
+        for i in np.asarray(stations, dtype=int):
+            a = np.arange(1, min(i, reach) + 1)
+            b = right[:min(n - 1 - i, reach)]
+            if not (a.size and b.size):
+                continue
+            w_left = b / (a + b)  # (b, a)
+            excess = (w_left * g[i - a] + (1.0 - w_left) * g[i + b] - g[i]
+                      - 0.5 * self.sag_curvature * a * b * dx * dx)
+            worst = np.argmax(excess, axis=0)
+            e = excess[worst, np.arange(a.size)]
+            bad = e > tolerance
+            found.append((np.full(bad.sum(), i), a[bad], worst[bad] + 1, e[bad]))
+        if not found:
+            return np.zeros(0, int), np.zeros(0, int), np.zeros(0, int), np.zeros(0)
+        return tuple(np.concatenate(parts) for parts in zip(*found))
+
+    def _relaxed_chords(self, z, g, dx, stations, tolerance):
+        """The relaxation's rows over every chord ``(a, b)`` about ``stations``: for each
+        station and left half-chord ``a``, the right one ``b`` whose chord's sag of ``g``
+        most exceeds the larger of the road's own and the head's, ``(i, a, b)`` of those
+        beyond ``tolerance`` (m)."""
+        reach = self.path_reach(dx, z.size)
+        i = np.asarray(stations, dtype=int)
+        if reach < 1 or i.size == 0:
+            return (np.zeros(0, int),) * 3 + (np.zeros(0),)
+        pad = np.full(reach, np.nan)
+        gp, zp = np.concatenate([pad, g, pad]), np.concatenate([pad, z, pad])
+        right = np.arange(1, reach + 1)[:, None]
+        g_right, z_right = gp[i + reach + right], zp[i + reach + right]
+        cols = np.arange(i.size)
+        found = []
+        with np.errstate(invalid="ignore"):
+            for a in range(1, reach + 1):
+                w_left = right / (a + right)
+                head = 0.5 * self.sag_curvature * a * right * dx * dx
+                sag_z = w_left * zp[i + reach - a] + (1.0 - w_left) * z_right - z[i]
+                sag_g = w_left * gp[i + reach - a] + (1.0 - w_left) * g_right - g[i]
+                e = np.nan_to_num(sag_g - np.maximum(head, sag_z), nan=-np.inf)
+                j = np.argmax(e, axis=0)
+                worst = e[j, cols]
+                bad = worst > tolerance
+                found.append((i[bad], np.full(bad.sum(), a), j[bad] + 1, worst[bad]))
+        return tuple(np.concatenate(parts) for parts in zip(*found))
+
+    def _chord_rows(self, z, dx, i, a, b, relaxed=False):
+        """``A d <= b`` rows of the chords ``(a, b)`` about stations ``i`` (arrays) held to
+        the head's sag: ``d[i] - (b d[i-a] + a d[i+b]) / (a + b) <= head - sag of z``."""
+        i, a, b = (np.asarray(v, dtype=int) for v in (i, a, b))
+        rows = np.arange(i.size)
+        w_left = b / (a + b)
+        A = sparse.csr_matrix(
+            (np.concatenate([-w_left, w_left - 1.0, np.ones(i.size)]),
+             (np.tile(rows, 3), np.concatenate([i - a, i + b, i]))), shape=(i.size, z.size))
+        sag_z = w_left * z[i - a] + (1.0 - w_left) * z[i + b] - z[i]
+        head = 0.5 * self.sag_curvature * a * b * dx * dx
+        return A, np.maximum(0.0, head - sag_z) if relaxed else head - sag_z
+
+    def excess_sag(self, original: Profile, ground: Profile | ArrayLike,
+                   tolerance: float = 1e-9) -> float:
+        """How far (m) the ground at a cut station lies below every head path that could
+        have cut it: the largest sag of a chord of ``ground`` about a station cut by more
+        than ``tolerance`` (m) beyond the head parabola's (module docstring).
 
         Zero (to rounding) for every surface the machine can cut; the unconstrained
-        least-material grind's notches show up here.
+        least-material grind's notches, and cuts at the bottom of a dip deeper than the
+        head reaches, show up here.
 
         Parameters
         ----------
         original : Profile
         ground : Profile or array_like
             The ground surface on the same stations.
+        tolerance : float
+            Depth (m) below which a station counts as uncut.
         """
         g = ground.elevation if isinstance(ground, Profile) else np.asarray(ground, float)
         z, dx = original.elevation, original.dx
-        worst = 0.0
-        for k in range(1, self.max_lag(dx, z.size) + 1):
-            worst = max(worst, float(np.max(self._sag_excess(z, g, dx, k))))
-        return worst
+        cut = np.flatnonzero(z - g > tolerance)
+        off = cut[self._off_path(g, dx, cut)[0]]
+        return float(max([0.0, *self._worst_chords(g, dx, off)[3]]))
 
     def lp_constraints(self, profile: Profile, tolerance: float = 1e-9):
-        """``(constraints, refine)`` for :func:`least_material_depth`: the half-chords 1, 2
-        and 4 at once, and then, by constraint generation, every other station and
-        half-chord up to :meth:`max_lag` a solution violates by more than ``tolerance``
-        (m) -- the whole family's optimum with a fraction of its rows."""
+        """``(constraints, refine)`` for :func:`least_material_depth`: the relaxed rows of
+        symmetric half-chords 1, 2 and 4 at once, and then, by constraint generation
+        (module docstring), every other station and half-chord up to :meth:`max_lag` a
+        solution violates by more than ``tolerance`` (m); then each station cut that no
+        head path reaches is held to the head's own sag over the chord that shows it,
+        until none is -- a surface the machine can cut, with a fraction of the rows."""
         z, dx = profile.elevation, profile.dx
-        top = self.max_lag(dx, z.size)
-        if top < 1:
+        n, reach = z.size, self.path_reach(dx, z.size)
+        if reach < 1:
             return [], lambda depth: []
-        # a few short half-chords at once (the notches a sample or two wide); the rest as
-        # violated (measured: 4x faster than writing a ladder up to half the wheelbase)
+        # a few short symmetric half-chords at once (the notches a sample or two wide); the
+        # rest as violated (measured: 4x faster than writing a ladder up to half the
+        # wheelbase)
+        top = self.max_lag(dx, n)
         ladder = np.array([k for k in (1, 2, 4) if k <= top])
         rest = np.setdiff1d(np.arange(1, top + 1), ladder)
 
         def refine(depth):
             g = z - depth
             new = []
-            for k in rest:
+            for k in rest:  # the relaxation's other symmetric chords
                 bad = np.flatnonzero(self._sag_excess(z, g, dx, int(k)) > tolerance) + k
                 if bad.size:
                     new.append(self._rows(z, dx, int(k), bad))
-            return new
+            if new:
+                return new
+            # then the relaxation's asymmetric chords, about cut stations only (at an uncut
+            # one the ground sags no more than the road over any chord): a closer
+            # relaxation leaves fewer stations to hold below (the bridge-aware example's
+            # grind 0.92 -> 0.62 ft^3/ft, in 2-5x the time: its programs' dual simplex
+            # takes ~1 ms an iteration at 50,000 rows). Each station's RELAXED_ROWS worst
+            # chords a round (measured on that example: 1 a round, 42 rounds; 4, 31; 12, 24;
+            # all, one per left half-chord, 25 rounds of larger programs; 10-12 s each)
+            cut = np.flatnonzero(depth > tolerance)
+            off = cut[self._off_path(g, dx, cut)[0]]
+            i, a, b, e = self._relaxed_chords(z, g, dx, off, tolerance)
+            if i.size:
+                order = np.lexsort((-e, i))  # by station, worst first
+                at = i[order]
+                first = np.r_[0, np.flatnonzero(at[1:] != at[:-1]) + 1]
+                rank = np.arange(at.size) - np.repeat(first, np.diff(np.r_[first, at.size]))
+                pick = order[rank < RELAXED_ROWS]
+                return [self._chord_rows(z, dx, i[pick], a[pick], b[pick], relaxed=True)]
+            # the relaxation holds: cut stations that no head path reaches (the bottom of a
+            # dip deeper than the head reaches, shaved a little) are held to the head's own
+            # sag over the chord that shows it, which their neighbours' cuts then follow
+            # along a path. (Leaving them uncut instead made the straightedge's program
+            # infeasible on I-76 span 3.)
+            i, a, b, _ = self._worst_chords(g, dx, off, tolerance)
+            return [self._chord_rows(z, dx, i, a, b)] if i.size else []
 
         return [self.constraints(profile, ladder)], refine
 
@@ -312,6 +459,14 @@ class GrindResult:
         from .. import plotting
 
         return plotting.grind_plot(self, **kwargs)
+
+
+def _ground_length(depth, dx, threshold=1e-12) -> float:
+    """Length (m) of road lowered: the intervals between samples with either end cut by more
+    than ``threshold`` (m) -- where the surface, linear between samples, is lower (a run of
+    ``m`` cut samples inside the profile lowers ``m + 1`` intervals)."""
+    cut = np.asarray(depth) > threshold
+    return float(dx * np.count_nonzero(cut[:-1] | cut[1:]))
 
 
 def _trapezoid(n, dx):
@@ -766,9 +921,10 @@ def grind(profile: Profile, length: float, tolerance: float, method: str = "opti
             depth, rounds, _ = least_material_depth(profile, rows, max_depth=max_depth,
                                                     refine=refine, scale=tolerance)
         except GrindingInfeasible:
-            raise GrindingInfeasible(f"no grinding within max_depth = {max_depth:g} m meets the "
-                             "criterion" + ("" if machine is None else " with the machine's "
-                                            "constraints")) from None
+            limit = "" if max_depth is None else f" within max_depth = {max_depth:g} m"
+            raise GrindingInfeasible(f"no grinding{limit} meets the criterion"
+                                     + ("" if machine is None else " with the machine's "
+                                        "constraints")) from None
     else:
         # The heuristic's paths sag at most _PATH_SAG of the tolerance under the
         # straightedge: the machine's tightest sag may exceed the tolerance itself, and a
@@ -786,7 +942,7 @@ def grind(profile: Profile, length: float, tolerance: float, method: str = "opti
                                                            "tolerance": tolerance}})
     weights = _trapezoid(depth.size, profile.dx)
     return GrindResult(profile=out, depth=depth, volume=float(weights @ depth),
-                       ground_length=float(profile.dx * np.count_nonzero(depth > 1e-12)),
+                       ground_length=_ground_length(depth, profile.dx),
                        max_depth=float(depth.max()), original=profile, method=method, kind=kind,
                        length=float(length), tolerance=tolerance, iterations=rounds,
                        machine=machine)
