@@ -76,6 +76,9 @@ def test_constraints_are_necessary_for_every_machine_cut():
     assert m.excess_sag(p, notched) == pytest.approx(np.max(A @ (z - notched) - b), rel=1e-12)
 
 
+# _rough() is rough enough that the heuristic lowers every station (3-4x the optimum's
+# material, measured), which grind reports as a RuntimeWarning; these tests are not about it
+@pytest.mark.filterwarnings("ignore:the iterative heuristic lowered every station")
 @pytest.mark.parametrize("kind", ["rolling", "sliding"])
 def test_grind_methods_meet_the_criterion_and_are_ordered(kind):
     # Every method meets the criterion and never raises the surface; the machine-cuttable
@@ -148,6 +151,9 @@ def test_max_depth():
         vb.grind(p, 10 * ft, inch / 8, method="iterative", max_depth=0.1 * g.max_depth)
 
 
+# _rough() is rough enough that the heuristic lowers every station (3-4x the optimum's
+# material, measured), which grind reports as a RuntimeWarning; these tests are not about it
+@pytest.mark.filterwarnings("ignore:the iterative heuristic lowered every station")
 def test_resting_and_bad_input():
     p = _rough(length=12.0)
     g = vb.grind(p, 10 * ft, inch / 8, method="iterative", kind="resting")
@@ -262,3 +268,13 @@ def test_ground_length_is_the_road_lowered():
     one[:3] = 1e-3  # a run from the first sample has no interval before it: 3 more
     assert _ground_length(one, dx) == pytest.approx(5 * dx, rel=1e-12)
     assert _ground_length(np.zeros(961), dx) == 0.0
+
+
+def test_a_heuristic_that_lowers_the_whole_road_says_so():
+    # An audit's case: on an 80 ft class C road, 1/4 in / 25 ft sliding, the heuristic's cuts
+    # cascaded to 14.4 ft^3/ft, every station at least 0.77 in down (the LP: 1.06) -- the
+    # criterion met by lowering the road, which is no remedy; reported, not hidden.
+    p = vb.iso8608_profile(80 * ft, 1 * inch, road_class="C", seed=5)
+    with pytest.warns(RuntimeWarning, match="lowered every station"):
+        g = vb.grind(p, 25 * ft, inch / 4, method="iterative", kind="sliding")
+    assert g.check().passed and g.depth.min() > 0.5 * inch

@@ -877,6 +877,13 @@ def grind(profile: Profile, length: float, tolerance: float, method: str = "opti
     -------
     GrindResult
 
+    Warns
+    -----
+    RuntimeWarning
+        When ``"iterative"`` lowered every station: its cuts cascaded (on very rough
+        roads, under a sliding edge), and the result, though it meets the criterion, is
+        several times the least material.
+
     Examples
     --------
     A 6 m undulation of 4 mm, ground to 1/8 in over 10 ft:
@@ -935,6 +942,18 @@ def grind(profile: Profile, length: float, tolerance: float, method: str = "opti
                    else _linear_measure(*_operator(profile, kind, r, m, f), limit))
         depth, rounds = _iterative(profile.elevation, profile.dx, max_depth, measure, machine,
                                    kappa)
+        if depth.min() > 1e-12:
+            # its cuts cascaded (each leaves new edges under a sliding edge): reported, as a
+            # result that meets the criterion by lowering the whole road is no remedy (an
+            # audit's 80 ft class C road, 1/4 in / 25 ft sliding: 13.6x the least material,
+            # every station at least 0.77 in down)
+            import warnings
+
+            warnings.warn(f"the iterative heuristic lowered every station of profile "
+                          f"{profile.name or ''} (by {depth.min():.3g} m at least, "
+                          f"{float(_trapezoid(depth.size, profile.dx) @ depth):.3g} m^3 per m "
+                          "width): its cuts cascaded; method='optimal' removes the least "
+                          "material", RuntimeWarning, stacklevel=2)
     ground = profile.elevation - depth
     out = Profile(ground, dx=profile.dx, start=profile.start, name=profile.name,
                   metadata={**profile.metadata, "ground": {"method": method, "kind": kind,
