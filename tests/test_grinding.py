@@ -278,3 +278,22 @@ def test_a_heuristic_that_lowers_the_whole_road_says_so():
     with pytest.warns(RuntimeWarning, match="lowered every station"):
         g = vb.grind(p, 25 * ft, inch / 4, method="iterative", kind="sliding")
     assert g.check().passed and g.depth.min() > 0.5 * inch
+
+
+def test_what_max_depth_does_to_each_method_is_said():
+    # A review's two cases (30 ft class C roads, 1/8 in / 10 ft rolling). The heuristic holds
+    # max_depth by clamping the surface, which left 289 of 346 cut stations below every head
+    # path: it warns. The optimum at 0.85 of its free depth is infeasible once its rounds
+    # held stations to the head's sag, although a stricter machine's cut (a cut of this one)
+    # exists there: the error says only what the program found, not that no cut exists.
+    p = vb.iso8608_profile(30 * ft, 1 * inch, road_class="C", seed=4)
+    with pytest.warns(RuntimeWarning, match="clamped at max_depth"):
+        vb.grind(p, 10 * ft, inch / 8, method="iterative", max_depth=9.1308e-3)
+    q = vb.iso8608_profile(30 * ft, 1 * inch, road_class="C", seed=6)
+    depth = 0.85 * vb.grind(q, 10 * ft, inch / 8).max_depth
+    with pytest.raises(vb.GrindingInfeasible, match=r"after holding \d+ station\(s\)"):
+        vb.grind(q, 10 * ft, inch / 8, max_depth=depth)
+    strict = vb.GrindingMachine(wheelbase=13 * ft, depth_per_pass=0.99 * inch / 4)
+    witness = vb.grind(q, 10 * ft, inch / 8, max_depth=depth, machine=strict)
+    assert witness.check().passed and witness.max_depth <= depth * (1 + 1e-12)
+    _machine_cut(q, witness.profile)  # with the default machine

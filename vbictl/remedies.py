@@ -526,8 +526,12 @@ def grind_for_bridge(profile: Profile, bridge: Bridge,
                 _, _, size = solve(None, extra_cost=[1.0], volume_weight=1e-9)
             except GrindingInfeasible:
                 limit = "" if max_depth is None else f" within max_depth = {max_depth:g} m"
+                held = getattr(parts[0][1], "held", 0)  # stations the rounds held (grinding.py)
                 raise GrindingInfeasible(
-                    f"no grinding{limit} meets the constraints whatever the DAF: "
+                    (f"found no grinding{limit} after holding {held} station(s) to the head's "
+                     "sag (a choice of the machine's rounds: a cut may still exist) that meets "
+                     "the constraints whatever the DAF: " if held else
+                     f"no grinding{limit} meets the constraints whatever the DAF: ")
                     + ("keeping every wheel on the road (lift_off=True), " if lift_off else "")
                     + ("the specifications, " if specs else "")
                     + "the machine's and the never-rougher constraints together are "

@@ -386,8 +386,12 @@ class GrindingMachine:
             # along a path. (Leaving them uncut instead made the straightedge's program
             # infeasible on I-76 span 3.)
             i, a, b, _ = self._worst_chords(g, dx, off, tolerance)
+            refine.held += np.unique(i).size
             return [self._chord_rows(z, dx, i, a, b)] if i.size else []
 
+        # how many stations the rounds held (their rows are not valid for every machine cut:
+        # a program they make infeasible does not show that no cut exists)
+        refine.held = 0
         return [self.constraints(profile, ladder)], refine
 
 
@@ -920,15 +924,24 @@ def grind(profile: Profile, length: float, tolerance: float, method: str = "opti
     if method != "iterative":
         check_method_kind(method, kind)
         rows, refine = straightedge_constraints(profile, length, tolerance, kind)
+        held = None
         if machine is not None:
             extra = [machine.lp_constraints(profile), never_rougher_constraints(profile)]
             rows += [c for part, _ in extra for c in part]
+            held = extra[0][1]
             refine = _chain(refine, *(r for _, r in extra))
         try:
             depth, rounds, _ = least_material_depth(profile, rows, max_depth=max_depth,
                                                     refine=refine, scale=tolerance)
         except GrindingInfeasible:
             limit = "" if max_depth is None else f" within max_depth = {max_depth:g} m"
+            if getattr(held, "held", 0):
+                # the held stations' rows exclude some machine cuts (module docstring)
+                raise GrindingInfeasible(
+                    f"found no grinding{limit} that meets the criterion with the machine's "
+                    f"constraints after holding {held.held} station(s) to the head's sag "
+                    "(a choice of this program's rounds: a cut may still exist); a larger "
+                    "max_depth or method='iterative' may find one") from None
             raise GrindingInfeasible(f"no grinding{limit} meets the criterion"
                                      + ("" if machine is None else " with the machine's "
                                         "constraints")) from None
@@ -942,6 +955,18 @@ def grind(profile: Profile, length: float, tolerance: float, method: str = "opti
                    else _linear_measure(*_operator(profile, kind, r, m, f), limit))
         depth, rounds = _iterative(profile.elevation, profile.dx, max_depth, measure, machine,
                                    kappa)
+        if max_depth is not None and machine is not None:
+            # the heuristic holds max_depth by clamping the surface, which can leave cut
+            # stations below every head path (an audit: 289 of 346 on a 30 ft class C road)
+            missed = machine.excess_sag(profile, profile.elevation - depth)
+            if missed > 1e-9:
+                import warnings
+
+                warnings.warn(f"the iterative heuristic's cuts were clamped at max_depth = "
+                              f"{max_depth:g} m, which leaves stations up to {missed:.3g} m "
+                              "below every head path (not a machine cut); method='optimal' "
+                              "keeps max_depth with the machine's paths", RuntimeWarning,
+                              stacklevel=2)
         if depth.min() > 1e-12:
             # its cuts cascaded (each leaves new edges under a sliding edge): reported, as a
             # result that meets the criterion by lowering the whole road is no remedy (an
