@@ -247,40 +247,19 @@ class GrindingMachine:
         cols = np.arange(i.size)
         return ahead[b, cols] > behind[a, cols], a + 1, b + 1
 
-    def _worst_chords(self, g, dx, stations, tolerance=0.0):
+    def _worst_chords(self, z, g, dx, stations, tolerance=0.0, relaxed=False):
         """For each of ``stations`` and left half-chord ``a`` up to :meth:`path_reach`, the
-        right half-chord ``b`` whose chord sags most beyond the head parabola's
-        ``kappa a b dx^2 / 2``: ``(i, a, b, excess)`` of those beyond ``tolerance`` (m).
-        ``reach^2`` chords a station: for the few :meth:`_off_path` finds."""
-        n, reach = g.size, self.path_reach(dx, g.size)
-        found = []
-        right = np.arange(1, reach + 1)[:, None]
-        for i in np.asarray(stations, dtype=int):
-            a = np.arange(1, min(i, reach) + 1)
-            b = right[:min(n - 1 - i, reach)]
-            if not (a.size and b.size):
-                continue
-            w_left = b / (a + b)  # (b, a)
-            excess = (w_left * g[i - a] + (1.0 - w_left) * g[i + b] - g[i]
-                      - 0.5 * self.sag_curvature * a * b * dx * dx)
-            worst = np.argmax(excess, axis=0)
-            e = excess[worst, np.arange(a.size)]
-            bad = e > tolerance
-            found.append((np.full(bad.sum(), i), a[bad], worst[bad] + 1, e[bad]))
-        if not found:
-            return np.zeros(0, int), np.zeros(0, int), np.zeros(0, int), np.zeros(0)
-        return tuple(np.concatenate(parts) for parts in zip(*found))
-
-    def _relaxed_chords(self, z, g, dx, stations, tolerance):
-        """The relaxation's rows over every chord ``(a, b)`` about ``stations``: for each
-        station and left half-chord ``a``, the right one ``b`` whose chord's sag of ``g``
-        most exceeds the larger of the road's own and the head's, ``(i, a, b)`` of those
-        beyond ``tolerance`` (m)."""
+        right half-chord ``b`` whose chord's sag of ``g`` most exceeds the allowed:
+        ``(i, a, b, excess)`` of those beyond ``tolerance`` (m). The allowed sag is the
+        head parabola's, ``kappa a b dx^2 / 2`` (a cut station on a path), or with
+        ``relaxed`` the larger of that and the road ``z``'s own sag over the chord (what
+        every machine cut meets, cut or not). ``reach^2`` chords a station: for the
+        stations :meth:`_off_path` finds."""
         reach = self.path_reach(dx, z.size)
         i = np.asarray(stations, dtype=int)
         if reach < 1 or i.size == 0:
             return (np.zeros(0, int),) * 3 + (np.zeros(0),)
-        pad = np.full(reach, np.nan)
+        pad = np.full(reach, np.nan)  # chords past either end of the profile: none
         gp, zp = np.concatenate([pad, g, pad]), np.concatenate([pad, z, pad])
         right = np.arange(1, reach + 1)[:, None]
         g_right, z_right = gp[i + reach + right], zp[i + reach + right]
@@ -289,10 +268,12 @@ class GrindingMachine:
         with np.errstate(invalid="ignore"):
             for a in range(1, reach + 1):
                 w_left = right / (a + right)
-                head = 0.5 * self.sag_curvature * a * right * dx * dx
-                sag_z = w_left * zp[i + reach - a] + (1.0 - w_left) * z_right - z[i]
+                allowed = 0.5 * self.sag_curvature * a * right * dx * dx
+                if relaxed:
+                    allowed = np.maximum(
+                        allowed, w_left * zp[i + reach - a] + (1.0 - w_left) * z_right - z[i])
                 sag_g = w_left * gp[i + reach - a] + (1.0 - w_left) * g_right - g[i]
-                e = np.nan_to_num(sag_g - np.maximum(head, sag_z), nan=-np.inf)
+                e = np.nan_to_num(sag_g - allowed, nan=-np.inf)
                 j = np.argmax(e, axis=0)
                 worst = e[j, cols]
                 bad = worst > tolerance
@@ -334,7 +315,7 @@ class GrindingMachine:
         z, dx = original.elevation, original.dx
         cut = np.flatnonzero(z - g > tolerance)
         off = cut[self._off_path(g, dx, cut)[0]]
-        return float(max([0.0, *self._worst_chords(g, dx, off)[3]]))
+        return float(max([0.0, *self._worst_chords(z, g, dx, off)[3]]))
 
     def lp_constraints(self, profile: Profile, tolerance: float = 1e-9):
         """``(constraints, refine)`` for :func:`least_material_depth`: the relaxed rows of
@@ -372,7 +353,7 @@ class GrindingMachine:
             # all, one per left half-chord, 25 rounds of larger programs; 10-12 s each)
             cut = np.flatnonzero(depth > tolerance)
             off = cut[self._off_path(g, dx, cut)[0]]
-            i, a, b, e = self._relaxed_chords(z, g, dx, off, tolerance)
+            i, a, b, e = self._worst_chords(z, g, dx, off, tolerance, relaxed=True)
             if i.size:
                 order = np.lexsort((-e, i))  # by station, worst first
                 at = i[order]
@@ -385,7 +366,7 @@ class GrindingMachine:
             # sag over the chord that shows it, which their neighbours' cuts then follow
             # along a path. (Leaving them uncut instead made the straightedge's program
             # infeasible on I-76 span 3.)
-            i, a, b, _ = self._worst_chords(g, dx, off, tolerance)
+            i, a, b, _ = self._worst_chords(z, g, dx, off, tolerance)
             refine.held += np.unique(i).size
             return [self._chord_rows(z, dx, i, a, b)] if i.size else []
 
